@@ -1,0 +1,69 @@
+//! The three geometries of the paper (spec section 7): minimum image, wrapping, and the wall.
+
+use crate::params::{Geometry, GeometryKind};
+
+pub type Vec2 = [f64; 2];
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Domain {
+    /// Ring of length L on the x axis; y is always 0.
+    Periodic1D { length: f64 },
+    /// Box [0, Lx) x [0, Ly), periodic in both directions.
+    Periodic2D { size: Vec2 },
+    /// Disk of radius R_c centred at the origin with a rigid wall.
+    Disk { radius: f64 },
+}
+
+impl Domain {
+    pub fn from_geometry(g: &Geometry) -> Domain {
+        match g.kind {
+            GeometryKind::Periodic1d => Domain::Periodic1D { length: g.length.expect("resolved") },
+            GeometryKind::Periodic2d => Domain::Periodic2D { size: g.size.expect("resolved") },
+            GeometryKind::Disk => Domain::Disk { radius: g.radius.expect("resolved") },
+        }
+    }
+
+    pub fn is_1d(&self) -> bool {
+        matches!(self, Domain::Periodic1D { .. })
+    }
+
+    /// Length (1D) or area (2D) of the domain.
+    pub fn measure(&self) -> f64 {
+        match *self {
+            Domain::Periodic1D { length } => length,
+            Domain::Periodic2D { size } => size[0] * size[1],
+            Domain::Disk { radius } => std::f64::consts::PI * radius * radius,
+        }
+    }
+
+    /// Periods per axis (0 = not periodic).
+    pub fn periods(&self) -> Vec2 {
+        match *self {
+            Domain::Periodic1D { length } => [length, 0.0],
+            Domain::Periodic2D { size } => size,
+            Domain::Disk { .. } => [0.0, 0.0],
+        }
+    }
+
+    /// The shortest image of a separation vector.
+    #[inline]
+    pub fn min_image(&self, d: Vec2) -> Vec2 {
+        match *self {
+            Domain::Periodic1D { length } => [d[0] - length * (d[0] / length).round(), d[1]],
+            Domain::Periodic2D { size } => {
+                [d[0] - size[0] * (d[0] / size[0]).round(), d[1] - size[1] * (d[1] / size[1]).round()]
+            }
+            Domain::Disk { .. } => d,
+        }
+    }
+
+    /// A position mapped into the primary box (identity in the disk).
+    #[inline]
+    pub fn wrap(&self, x: Vec2) -> Vec2 {
+        match *self {
+            Domain::Periodic1D { length } => [x[0].rem_euclid(length), x[1]],
+            Domain::Periodic2D { size } => [x[0].rem_euclid(size[0]), x[1].rem_euclid(size[1])],
+            Domain::Disk { .. } => x,
+        }
+    }
+}

@@ -1,0 +1,216 @@
+//! Node-level Verlet lists built from a cell list (bins of side >= 2R + skin): O(N) per build,
+//! rebuilt only when some node moved more than skin/2 or the node set changed.
+//!
+//! Each node's neighbours are stored in ascending node index. Force sums therefore visit the
+//! contacting pairs in an order that depends only on the current state, not on when the list
+//! was built, which makes trajectories independent of the list's history (checkpoint/resume).
+
+use rayon::prelude::*;
+
+use crate::domain::{Domain, Vec2};
+
+/// Nodes per parallel build task; fixed so that work splitting never depends on thread count.
+const CHUNK: usize = 1024;
+
+#[derive(Clone, Debug)]
+struct Grid {
+    origin: Vec2,
+    width: Vec2,
+    counts: [usize; 2],
+    periodic: [bool; 2],
+}
+
+impl Grid {
+    fn new(domain: &Domain, cutoff: f64) -> Grid {
+        let periodic_axis = |len: f64| {
+            let n = ((len / cutoff).floor() as usize).max(1);
+            (len / n as f64, n)
+        };
+        match *domain {
+            Domain::Periodic1D { length } => {
+                let (w, n) = periodic_axis(length);
+                Grid { origin: [0.0, 0.0], width: [w, 1.0], counts: [n, 1], periodic: [true, false] }
+            }
+            Domain::Periodic2D { size } => {
+                let (wx, nx) = periodic_axis(size[0]);
+                let (wy, ny) = periodic_axis(size[1]);
+                Grid { origin: [0.0, 0.0], width: [wx, wy], counts: [nx, ny], periodic: [true, true] }
+            }
+            Domain::Disk { radius } => {
+                // nodes pressed past the wall stay within a node diameter of it; anything further
+                // out is clamped into the edge bins, which keeps the search correct
+                let half = radius + 1.0;
+                let n = ((2.0 * half / cutoff).floor() as usize).max(1);
+                let w = 2.0 * half / n as f64;
+                Grid { origin: [-half, -half], width: [w, w], counts: [n, n], periodic: [false, false] }
+            }
+        }
+    }
+
+    fn axis_index(&self, x: f64, a: usize) -> usize {
+        let k = ((x - self.origin[a]) / self.width[a]).floor();
+        let n = self.counts[a] as i64;
+        let k = if self.periodic[a] { (k as i64).rem_euclid(n) } else { (k as i64).clamp(0, n - 1) };
+        k as usize
+    }
+
+    fn cell_of(&self, x: Vec2) -> [usize; 2] {
+        [self.axis_index(x[0], 0), if self.counts[1] > 1 { self.axis_index(x[1], 1) } else { 0 }]
+    }
+
+    fn flat(&self, c: [usize; 2]) -> usize {
+        c[1] * self.counts[0] + c[0]
+    }
+
+    /// The (up to 9) bins adjacent to c, each once.
+    fn adjacent(&self, c: [usize; 2], out: &mut Vec<usize>) {
+        out.clear();
+        let dy_range: &[i64] = if self.counts[1] > 1 { &[-1, 0, 1] } else { &[0] };
+        for &dy in dy_range {
+            for dx in [-1i64, 0, 1] {
+                let mut k = [0usize; 2];
+                let mut inside = true;
+                for (a, d) in [(0, dx), (1, dy)] {
+                    let n = self.counts[a] as i64;
+                    let v = c[a] as i64 + d;
+                    if self.periodic[a] {
+                        k[a] = v.rem_euclid(n) as usize;
+                    } else if (0..n).contains(&v) {
+                        k[a] = v as usize;
+                    } else {
+                        inside = false;
+                    }
+                }
+                let f = self.flat(k);
+                if inside && !out.contains(&f) {
+                    out.push(f);
+                }
+            }
+        }
+    }
+}
+
+/// Full (both-direction) Verlet list over nodes; nodes 2i and 2i+1 belong to cell i and are
+/// never listed as each other's neighbours.
+#[derive(Clone, Debug)]
+pub struct NeighborList {
+    cutoff: f64,
+    half_skin: f64,
+    start: Vec<usize>,
+    list: Vec<u32>,
+    reference: Vec<Vec2>,
+    valid: bool,
+    builds: u64,
+}
+
+impl NeighborList {
+    /// `contact` is the interaction range 2R.
+    pub fn new(contact: f64, skin: f64) -> Self {
+        NeighborList {
+            cutoff: contact + skin,
+            half_skin: 0.5 * skin,
+            start: vec![0],
+            list: Vec::new(),
+            reference: Vec::new(),
+            valid: false,
+            builds: 0,
+        }
+    }
+
+    pub fn invalidate(&mut self) {
+        self.valid = false;
+    }
+
+    /// How many times the list was built.
+    pub fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Neighbours of node a, ascending.
+    #[inline]
+    pub fn of(&self, a: usize) -> &[u32] {
+        &self.list[self.start[a]..self.start[a + 1]]
+    }
+
+    /// Rebuild if needed; returns whether it rebuilt.
+    pub fn ensure(&mut self, nodes: &[Vec2], domain: &Domain) -> bool {
+        if self.valid && nodes.len() == self.reference.len() {
+            let limit = self.half_skin * self.half_skin;
+            let moved = nodes.par_iter().zip(self.reference.par_iter()).any(|(x, r)| {
+                let d = domain.min_image([x[0] - r[0], x[1] - r[1]]);
+                // `!(<=)` also catches NaN
+                !(d[0] * d[0] + d[1] * d[1] <= limit)
+            });
+            if !moved {
+                return false;
+            }
+        }
+        self.build(nodes, domain);
+        true
+    }
+
+    fn build(&mut self, nodes: &[Vec2], domain: &Domain) {
+        let grid = Grid::new(domain, self.cutoff);
+        let n_bins = grid.counts[0] * grid.counts[1];
+        // counting sort of nodes into bins; stable, so each bin lists nodes in ascending order
+        let bin_of: Vec<usize> = nodes.par_iter().map(|&x| grid.flat(grid.cell_of(domain.wrap(x)))).collect();
+        let mut bin_start = vec![0usize; n_bins + 1];
+        for &b in &bin_of {
+            bin_start[b + 1] += 1;
+        }
+        for b in 0..n_bins {
+            bin_start[b + 1] += bin_start[b];
+        }
+        let mut fill = bin_start.clone();
+        let mut bin_nodes = vec![0u32; nodes.len()];
+        for (a, &b) in bin_of.iter().enumerate() {
+            bin_nodes[fill[b]] = a as u32;
+            fill[b] += 1;
+        }
+        let cut2 = self.cutoff * self.cutoff;
+        let parts: Vec<(Vec<usize>, Vec<u32>)> = (0..nodes.len().div_ceil(CHUNK))
+            .into_par_iter()
+            .map(|chunk| {
+                let lo = chunk * CHUNK;
+                let hi = (lo + CHUNK).min(nodes.len());
+                let mut counts = Vec::with_capacity(hi - lo);
+                let mut list = Vec::new();
+                let mut bins = Vec::with_capacity(9);
+                for a in lo..hi {
+                    let first = list.len();
+                    grid.adjacent(grid.cell_of(domain.wrap(nodes[a])), &mut bins);
+                    for &b in &bins {
+                        for &j in &bin_nodes[bin_start[b]..bin_start[b + 1]] {
+                            if j as usize / 2 == a / 2 {
+                                continue;
+                            }
+                            let x = nodes[a];
+                            let y = nodes[j as usize];
+                            let d = domain.min_image([x[0] - y[0], x[1] - y[1]]);
+                            if d[0] * d[0] + d[1] * d[1] < cut2 {
+                                list.push(j);
+                            }
+                        }
+                    }
+                    list[first..].sort_unstable();
+                    counts.push(list.len() - first);
+                }
+                (counts, list)
+            })
+            .collect();
+        self.start.clear();
+        self.start.push(0);
+        self.list.clear();
+        for (counts, list) in parts {
+            for c in counts {
+                let last = *self.start.last().unwrap();
+                self.start.push(last + c);
+            }
+            self.list.extend_from_slice(&list);
+        }
+        self.reference.clear();
+        self.reference.extend_from_slice(nodes);
+        self.valid = true;
+        self.builds += 1;
+    }
+}

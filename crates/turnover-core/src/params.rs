@@ -1,0 +1,444 @@
+//! Configuration: every parameter with its default (the one place defaults live) and its
+//! validation. Names follow the "Names" table of `docs/model-spec.md`; sources are given per
+//! field as [SEED] (paper), [INFERRED], [INPARTS] or [PROPOSED] (a documented choice).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::ConfigError;
+
+/// The whole configuration of one simulation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Config {
+    /// Time step dt of the explicit Euler integrator [INPARTS default of `evolve!`].
+    pub dt: f64,
+    /// Worker threads for the force and move loops; 0 = all cores. Never changes results.
+    pub threads: usize,
+    pub geometry: Geometry,
+    /// The clones; a clone is defined by its degradation factor E alone [SEED].
+    pub clones: Vec<CloneSpec>,
+    pub model: ModelParams,
+    pub init: InitParams,
+    pub run: RunParams,
+    pub neighbors: NeighborParams,
+}
+
+impl Default for Config {
+    fn default() -> Self {
+        Config {
+            dt: 1e-3,
+            threads: 1,
+            geometry: Geometry::default(),
+            clones: Vec::new(),
+            model: ModelParams::default(),
+            init: InitParams::default(),
+            run: RunParams::default(),
+            neighbors: NeighborParams::default(),
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum GeometryKind {
+    /// Ring of length `length` (default 1000) [SEED].
+    Periodic1d,
+    /// Box `size` (default 50 x 50), periodic in x and y [SEED].
+    Periodic2d,
+    /// Disk of radius `radius` (default 25) with a rigid wall [SEED].
+    Disk,
+}
+
+/// Simulation domain. Only the size field of the chosen kind may be given.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Geometry {
+    pub kind: GeometryKind,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub size: Option<[f64; 2]>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius: Option<f64>,
+}
+
+impl Default for Geometry {
+    fn default() -> Self {
+        Geometry { kind: GeometryKind::Periodic2d, length: None, size: Some([50.0, 50.0]), radius: None }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CloneSpec {
+    pub name: String,
+    /// E of S(E, g_deg); +inf and -inf are the limits of spec 6.2.
+    pub degradation_factor: f64,
+}
+
+/// How contacts of two dead cells combine their degradation scales [PROPOSED: product].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DeadContactRule {
+    Product,
+    Min,
+}
+
+/// Model parameters (spec sections 3 to 6 and the parameter table, section 10).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelParams {
+    /// R, node radius; the node diameter is the unit length [SEED].
+    pub node_radius: f64,
+    /// K, Hertz prefactor: F = K W delta^{3/2} [INFERRED from F_stall = 3.16 at delta = 0.1].
+    pub hertz_stiffness: f64,
+    /// h_int = K_int / K [INPARTS `inthardnessfactor` = 1].
+    pub internal_hardness_factor: f64,
+    /// K_w, wall stiffness; defaults to K [PROPOSED].
+    pub wall_stiffness: Option<f64>,
+    /// w(0) of the node weight w(g) = w0 + (1 - w0) g [PROPOSED, 0.5 from continuity; 1 = no softness].
+    pub node_weight_at_birth: f64,
+    /// mu0, mobility scale [PROPOSED, 1].
+    pub mobility_scale: f64,
+    /// mu_par / mu0 [PROPOSED, 1/2 = isotropic node friction 1].
+    pub mobility_parallel: f64,
+    /// mu_perp / mu0 [PROPOSED, 1/2].
+    pub mobility_perpendicular: f64,
+    /// mu_b / mu0 [PROPOSED, 2].
+    pub mobility_separation: f64,
+    /// mu_phi = mu0/(b^2/2 + R^2) if true, else the node-only 2 mu0/b^2 (singular at b = 0,
+    /// allowed only with lifecycle = false) [PROPOSED].
+    pub disk_rotational_drag: bool,
+    /// gamma, base growth rate of g [PROPOSED, 0.1].
+    pub growth_rate: f64,
+    /// lambda, steepness of the erf in G(F) [PROPOSED, 5].
+    pub growth_steepness: f64,
+    /// F_stall [SEED, 3.16].
+    pub stall_force: f64,
+    /// Relative noise of a newborn's growth rate: gamma (1 + a xi), xi ~ U(-1, 1) [SEED: none].
+    pub growth_rate_noise: f64,
+    /// k_death [SEED, 0.01].
+    pub death_rate: f64,
+    /// T_deg [SEED, 10].
+    pub degradation_time: f64,
+    /// S threshold that defines k_deg and "interacting" dead cells [SEED, 0.1].
+    pub effective_removal_threshold: f64,
+    /// Dead-dead contact scaling [PROPOSED: S_i S_j].
+    pub dead_contact_rule: DeadContactRule,
+    /// Scale the dead cell's backbone force by S too [PROPOSED: false, b_eq frozen].
+    pub degrade_backbone: bool,
+    /// The backbone also pulls when stretched (same law, sign-symmetric) [PROPOSED: true].
+    pub backbone_extension: bool,
+    /// Daughters' angle = mother's + a xi, xi ~ U(-1, 1), in radians [PROPOSED: 0].
+    pub division_angle_noise: f64,
+    /// Growth, death, division on; false gives frozen cells (mechanics only).
+    pub lifecycle: bool,
+}
+
+impl Default for ModelParams {
+    fn default() -> Self {
+        ModelParams {
+            node_radius: 0.5,
+            hertz_stiffness: 100.0,
+            internal_hardness_factor: 1.0,
+            wall_stiffness: None,
+            node_weight_at_birth: 0.5,
+            mobility_scale: 1.0,
+            mobility_parallel: 0.5,
+            mobility_perpendicular: 0.5,
+            mobility_separation: 2.0,
+            disk_rotational_drag: true,
+            growth_rate: 0.1,
+            growth_steepness: 5.0,
+            stall_force: 3.16,
+            growth_rate_noise: 0.0,
+            death_rate: 0.01,
+            degradation_time: 10.0,
+            effective_removal_threshold: 0.1,
+            dead_contact_rule: DeadContactRule::Product,
+            degrade_backbone: false,
+            backbone_extension: true,
+            division_angle_noise: 0.0,
+            lifecycle: true,
+        }
+    }
+}
+
+impl ModelParams {
+    /// K_w after resolution (defaults to K).
+    pub fn wall_k(&self) -> f64 {
+        self.wall_stiffness.unwrap_or(self.hertz_stiffness)
+    }
+}
+
+/// Initialisation protocol (spec section 8) [PROPOSED].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum InitProtocol {
+    /// Protocol 1: during t < 0 every newborn gets a random, non-inherited label.
+    RandomLabels,
+    /// Protocol 2: equilibrate with E = equilibration_degradation_factor, relabel all at t = 0.
+    Relabel,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitParams {
+    pub protocol: InitProtocol,
+    /// Cells of the random fill per unit area (2D) or length (1D) [PROPOSED, 0.1].
+    pub density: f64,
+    /// E of every cell during t < 0 under protocol "relabel" [PROPOSED, 0].
+    pub equilibration_degradation_factor: f64,
+}
+
+impl Default for InitParams {
+    fn default() -> Self {
+        InitParams { protocol: InitProtocol::RandomLabels, density: 0.1, equilibration_degradation_factor: 0.0 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RunParams {
+    pub seed: u64,
+    /// T_eq: the fill starts at t = -T_eq [PROPOSED, 1000 >= 15 generations].
+    pub equilibration_time: f64,
+    /// t_f [SEED, 5000].
+    pub final_time: f64,
+}
+
+impl Default for RunParams {
+    fn default() -> Self {
+        RunParams { seed: 1, equilibration_time: 1000.0, final_time: 5000.0 }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NeighborParams {
+    /// Verlet skin: pairs within 2R + skin are listed; rebuilt when a node moved skin/2.
+    pub skin: f64,
+}
+
+impl Default for NeighborParams {
+    fn default() -> Self {
+        NeighborParams { skin: 0.3 }
+    }
+}
+
+impl Config {
+    /// Parse TOML text; `source` (a path or label) goes into error messages.
+    pub fn from_toml(text: &str, source: &str) -> Result<Config, ConfigError> {
+        let table: toml::Table = text.parse().map_err(|e| ConfigError::new(source, format!("not valid TOML: {e}")))?;
+        Self::from_value(toml::Value::Table(table))
+    }
+
+    /// Deserialize from a TOML value tree (also how Python dicts arrive) and resolve.
+    pub fn from_value(value: toml::Value) -> Result<Config, ConfigError> {
+        let cfg: Config = serde_path_to_error::deserialize(value).map_err(|e| {
+            let path = e.path().to_string();
+            let field = if path == "." { "config".to_string() } else { path };
+            ConfigError::new(field, e.into_inner().message().to_string())
+        })?;
+        cfg.resolve()
+    }
+
+    /// The config as a TOML value tree.
+    pub fn to_value(&self) -> toml::Value {
+        toml::Value::try_from(self).expect("a config is always representable in TOML")
+    }
+
+    /// The resolved config as TOML text; floats are written so that they parse back exactly.
+    pub fn to_toml(&self) -> String {
+        toml::to_string(self).expect("a resolved config is always representable in TOML")
+    }
+
+    /// Fill the geometry defaults and validate every value.
+    pub fn resolve(mut self) -> Result<Config, ConfigError> {
+        self.geometry = self.geometry.resolve()?;
+        if self.model.wall_stiffness.is_none() {
+            self.model.wall_stiffness = Some(self.model.hertz_stiffness);
+        }
+        self.validate()?;
+        Ok(self)
+    }
+
+    pub fn dimension(&self) -> usize {
+        match self.geometry.kind {
+            GeometryKind::Periodic1d => 1,
+            _ => 2,
+        }
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        let m = &self.model;
+        positive("dt", self.dt)?;
+        if self.dt > 0.1 {
+            return Err(ConfigError::value("dt", self.dt, "must be <= 0.1 (explicit Euler)"));
+        }
+        if self.clones.is_empty() {
+            return Err(ConfigError::new("clones", "at least one clone is required ([[clones]] name, degradation_factor)"));
+        }
+        for (k, c) in self.clones.iter().enumerate() {
+            if c.name.trim().is_empty() {
+                return Err(ConfigError::new(format!("clones[{k}].name"), "must not be empty"));
+            }
+            if c.degradation_factor.is_nan() {
+                return Err(ConfigError::value(format!("clones[{k}].degradation_factor"), f64::NAN, "must be a number (inf and -inf allowed)"));
+            }
+            if self.clones[..k].iter().any(|o| o.name == c.name) {
+                return Err(ConfigError::new(format!("clones[{k}].name"), format!("{:?} is used by two clones", c.name)));
+            }
+        }
+        positive("model.node_radius", m.node_radius)?;
+        positive("model.hertz_stiffness", m.hertz_stiffness)?;
+        positive("model.internal_hardness_factor", m.internal_hardness_factor)?;
+        non_negative("model.wall_stiffness", m.wall_k())?;
+        in_range("model.node_weight_at_birth", m.node_weight_at_birth, 0.0, 1.0, "must lie in (0, 1]", true)?;
+        positive("model.mobility_scale", m.mobility_scale)?;
+        positive("model.mobility_parallel", m.mobility_parallel)?;
+        positive("model.mobility_perpendicular", m.mobility_perpendicular)?;
+        positive("model.mobility_separation", m.mobility_separation)?;
+        non_negative("model.growth_rate", m.growth_rate)?;
+        positive("model.growth_steepness", m.growth_steepness)?;
+        positive("model.stall_force", m.stall_force)?;
+        in_range("model.growth_rate_noise", m.growth_rate_noise, 0.0, 1.0, "must lie in [0, 1)", false)?;
+        if m.growth_rate_noise >= 1.0 {
+            return Err(ConfigError::value("model.growth_rate_noise", m.growth_rate_noise, "must lie in [0, 1)"));
+        }
+        non_negative("model.death_rate", m.death_rate)?;
+        positive("model.degradation_time", m.degradation_time)?;
+        in_range("model.effective_removal_threshold", m.effective_removal_threshold, 0.0, 1.0, "must lie in (0, 1)", true)?;
+        if m.effective_removal_threshold >= 1.0 {
+            return Err(ConfigError::value("model.effective_removal_threshold", m.effective_removal_threshold, "must lie in (0, 1)"));
+        }
+        non_negative("model.division_angle_noise", m.division_angle_noise)?;
+        if !m.disk_rotational_drag && m.lifecycle {
+            return Err(ConfigError::new(
+                "model.disk_rotational_drag",
+                "false (node-only rotational mobility 2 mu0/b^2) is singular at b = 0 and allowed only with model.lifecycle = false",
+            ));
+        }
+        positive("init.density", self.init.density)?;
+        finite("init.equilibration_degradation_factor", self.init.equilibration_degradation_factor)?;
+        non_negative("run.equilibration_time", self.run.equilibration_time)?;
+        finite("run.final_time", self.run.final_time)?;
+        if self.run.final_time < -self.run.equilibration_time {
+            return Err(ConfigError::value("run.final_time", self.run.final_time, "must be >= -run.equilibration_time (the start time)"));
+        }
+        positive("neighbors.skin", self.neighbors.skin)?;
+        if self.neighbors.skin > 4.0 * m.node_radius {
+            return Err(ConfigError::value("neighbors.skin", self.neighbors.skin, "must be <= 2 node diameters"));
+        }
+        self.validate_size()
+    }
+
+    /// A periodic side must hold three neighbour-search bins (so minimum image is unique),
+    /// and a disk must hold one full-grown cell.
+    fn validate_size(&self) -> Result<(), ConfigError> {
+        let bin = 2.0 * self.model.node_radius + self.neighbors.skin;
+        let check_side = |field: &str, v: f64| {
+            if v < 3.0 * bin {
+                Err(ConfigError::value(field, v, &format!("is too small: a periodic side must be >= 3 (2R + skin) = {}", 3.0 * bin)))
+            } else {
+                Ok(())
+            }
+        };
+        match self.geometry.kind {
+            GeometryKind::Periodic1d => check_side("geometry.length", self.geometry.length.unwrap()),
+            GeometryKind::Periodic2d => {
+                let s = self.geometry.size.unwrap();
+                check_side("geometry.size[0]", s[0])?;
+                check_side("geometry.size[1]", s[1])
+            }
+            GeometryKind::Disk => {
+                let r = self.geometry.radius.unwrap();
+                let min = 4.0 * self.model.node_radius;
+                if r < min {
+                    Err(ConfigError::value("geometry.radius", r, &format!("is too small: must be >= 4R = {min} to hold one cell")))
+                } else {
+                    Ok(())
+                }
+            }
+        }
+    }
+}
+
+impl Geometry {
+    fn resolve(mut self) -> Result<Geometry, ConfigError> {
+        let kind_name = match self.kind {
+            GeometryKind::Periodic1d => "periodic-1d",
+            GeometryKind::Periodic2d => "periodic-2d",
+            GeometryKind::Disk => "disk",
+        };
+        let foreign = |field: &str, own: &str| {
+            ConfigError::new(format!("geometry.{field}"), format!("is not a parameter of kind {kind_name:?} (its size is `{own}`)"))
+        };
+        match self.kind {
+            GeometryKind::Periodic1d => {
+                if self.size.is_some() {
+                    return Err(foreign("size", "length"));
+                }
+                if self.radius.is_some() {
+                    return Err(foreign("radius", "length"));
+                }
+                positive("geometry.length", *self.length.get_or_insert(1000.0))?;
+            }
+            GeometryKind::Periodic2d => {
+                if self.length.is_some() {
+                    return Err(foreign("length", "size"));
+                }
+                if self.radius.is_some() {
+                    return Err(foreign("radius", "size"));
+                }
+                let s = *self.size.get_or_insert([50.0, 50.0]);
+                positive("geometry.size[0]", s[0])?;
+                positive("geometry.size[1]", s[1])?;
+            }
+            GeometryKind::Disk => {
+                if self.length.is_some() {
+                    return Err(foreign("length", "radius"));
+                }
+                if self.size.is_some() {
+                    return Err(foreign("size", "radius"));
+                }
+                positive("geometry.radius", *self.radius.get_or_insert(25.0))?;
+            }
+        }
+        Ok(self)
+    }
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::value(field, v, "must be a finite number"))
+    }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::value(field, v, "must be a finite number > 0"))
+    }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ConfigError> {
+    if v.is_finite() && v >= 0.0 {
+        Ok(())
+    } else {
+        Err(ConfigError::value(field, v, "must be a finite number >= 0"))
+    }
+}
+
+/// lo < v <= hi if `open_low`, else lo <= v <= hi.
+fn in_range(field: &str, v: f64, lo: f64, hi: f64, allowed: &str, open_low: bool) -> Result<(), ConfigError> {
+    let low_ok = if open_low { v > lo } else { v >= lo };
+    if v.is_finite() && low_ok && v <= hi {
+        Ok(())
+    } else {
+        Err(ConfigError::value(field, v, allowed))
+    }
+}

@@ -1,0 +1,624 @@
+//! The simulation: state, clock and the order of operations of one step (spec section 4):
+//! forces, move, growth, death, division, removal, t += dt.
+
+use std::collections::{HashMap, HashSet};
+use std::f64::consts::{PI, TAU};
+use std::sync::Arc;
+
+use crate::domain::{Domain, Vec2};
+use crate::error::{ConfigError, SimulationError};
+use crate::forces::{self, ContactContext, ContactFactors};
+use crate::integrate::{self, Mobility, StepInput};
+use crate::lifecycle::{degradation_scale, growth_regulation, node_weight};
+use crate::neighbors::NeighborList;
+use crate::params::{Config, InitProtocol};
+use crate::rng::{self, Purpose};
+use crate::state::{Cell, Cells};
+
+/// Forces of the current state, as reported to users.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForceReport {
+    /// External (contact + wall) force on each node, [P, N] per cell.
+    pub node_forces: Vec<[Vec2; 2]>,
+    /// F_int = f_s per cell, positive under compression.
+    pub backbone_force: Vec<f64>,
+}
+
+/// Per-clone counts of the current state.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Counts {
+    pub alive: Vec<u64>,
+    pub dead: Vec<u64>,
+    /// Alive plus dead with S >= effective_removal_threshold.
+    pub interacting: Vec<u64>,
+}
+
+/// One realisation of the model.
+pub struct Simulation {
+    config: Config,
+    domain: Domain,
+    mobility: Mobility,
+    seed: u64,
+    /// Time at step 0; t = origin + step dt.
+    origin: f64,
+    step: u64,
+    next_id: u64,
+    cells: Cells,
+    work: Work,
+    pool: Arc<rayon::ThreadPool>,
+}
+
+/// Buffers reused every step; none of this is state (it is recomputed from `cells`).
+struct Work {
+    axis: Vec<Vec2>,
+    nodes: Vec<Vec2>,
+    node_force: Vec<Vec2>,
+    backbone: Vec<f64>,
+    factors: ContactFactors,
+    displacement: Vec<f64>,
+    neighbors: NeighborList,
+}
+
+impl Simulation {
+    /// Random fill at t = -equilibration_time (spec 8, step 1).
+    pub fn new(config: Config, seed: u64) -> Result<Self, ConfigError> {
+        let mut sim = Self::empty(config, seed, 0.0)?;
+        sim.origin = -sim.config.run.equilibration_time;
+        sim.fill()?;
+        sim.refresh_geometry();
+        Ok(sim)
+    }
+
+    /// Start from given cells at `time`. Lifetimes are drawn afresh (death is memoryless).
+    pub fn from_cells(config: Config, seed: u64, time: f64, cells: Vec<Cell>) -> Result<Self, ConfigError> {
+        if !time.is_finite() {
+            return Err(ConfigError::value("time", time, "must be finite"));
+        }
+        let mut sim = Self::empty(config, seed, time)?;
+        let mut seen = HashSet::new();
+        for (k, mut c) in cells.into_iter().enumerate() {
+            sim.check_cell(k, &mut c, time)?;
+            if !seen.insert(c.id) {
+                return Err(ConfigError::new(format!("id[{k}]"), format!("{} appears twice; ids must be unique", c.id)));
+            }
+            c.growth_rate = sim.config.model.growth_rate;
+            c.scheduled_death = sim.lifetime_end(c.id, time);
+            sim.next_id = sim.next_id.max(c.id + 1);
+            sim.cells.push(c);
+        }
+        sim.refresh_geometry();
+        Ok(sim)
+    }
+
+    /// Restore from checkpoint parts (see `checkpoint`).
+    pub(crate) fn restore(
+        config: Config,
+        seed: u64,
+        origin: f64,
+        step: u64,
+        next_id: u64,
+        cells: Cells,
+    ) -> Result<Self, ConfigError> {
+        let mut sim = Self::empty(config, seed, origin)?;
+        sim.step = step;
+        sim.next_id = next_id;
+        sim.cells = cells;
+        sim.refresh_geometry();
+        Ok(sim)
+    }
+
+    fn empty(config: Config, seed: u64, origin: f64) -> Result<Self, ConfigError> {
+        let config = config.resolve()?;
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(config.threads)
+            .build()
+            .map_err(|e| ConfigError::new("threads", format!("cannot start {} threads: {e}", config.threads)))?;
+        let contact = 2.0 * config.model.node_radius;
+        Ok(Simulation {
+            domain: Domain::from_geometry(&config.geometry),
+            mobility: Mobility::new(&config.model),
+            seed,
+            origin,
+            step: 0,
+            next_id: 0,
+            cells: Cells::default(),
+            work: Work {
+                axis: Vec::new(),
+                nodes: Vec::new(),
+                node_force: Vec::new(),
+                backbone: Vec::new(),
+                factors: ContactFactors::default(),
+                displacement: Vec::new(),
+                neighbors: NeighborList::new(contact, config.neighbors.skin),
+            },
+            pool: Arc::new(pool),
+            config,
+        })
+    }
+
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+    pub fn seed(&self) -> u64 {
+        self.seed
+    }
+    pub fn step_count(&self) -> u64 {
+        self.step
+    }
+    pub(crate) fn origin(&self) -> f64 {
+        self.origin
+    }
+    pub(crate) fn next_id(&self) -> u64 {
+        self.next_id
+    }
+    pub fn cells(&self) -> &Cells {
+        &self.cells
+    }
+    /// Neighbour-list builds so far (a performance diagnostic).
+    pub fn neighbor_builds(&self) -> u64 {
+        self.work.neighbors.builds()
+    }
+
+    pub fn time(&self) -> f64 {
+        self.time_at(self.step)
+    }
+
+    fn time_at(&self, step: u64) -> f64 {
+        self.origin + step as f64 * self.config.dt
+    }
+
+    /// Steps needed to reach `t` from now (0 if reached); tolerant to round-off in t / dt.
+    pub fn steps_until(&self, t: f64) -> u64 {
+        let n = ((t - self.origin) / self.config.dt - 1e-6).ceil();
+        if n <= self.step as f64 {
+            0
+        } else {
+            n as u64 - self.step
+        }
+    }
+
+    /// Take `steps` steps on this simulation's thread pool.
+    pub fn advance(&mut self, steps: u64) -> Result<(), SimulationError> {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| (0..steps).try_for_each(|_| self.step_once()))
+    }
+
+    /// Forces of the current state, without stepping.
+    pub fn forces(&mut self) -> ForceReport {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| self.compute_forces());
+        let w = &self.work;
+        ForceReport {
+            node_forces: (0..self.cells.len()).map(|i| [w.node_force[2 * i], w.node_force[2 * i + 1]]).collect(),
+            backbone_force: w.backbone.clone(),
+        }
+    }
+
+    /// Counts per clone at the current time.
+    pub fn counts(&self) -> Counts {
+        let n = self.config.clones.len();
+        let mut c = Counts { alive: vec![0; n], dead: vec![0; n], interacting: vec![0; n] };
+        let t = self.time();
+        for i in 0..self.cells.len() {
+            let k = self.cells.clone[i] as usize;
+            if self.cells.alive[i] {
+                c.alive[k] += 1;
+                c.interacting[k] += 1;
+            } else {
+                c.dead[k] += 1;
+                if self.scale_of(i, t) >= self.config.model.effective_removal_threshold {
+                    c.interacting[k] += 1;
+                }
+            }
+        }
+        c
+    }
+
+    /// S_i at time t (1 while alive).
+    fn scale_of(&self, i: usize, t: f64) -> f64 {
+        if self.cells.alive[i] {
+            return 1.0;
+        }
+        let e = self.degradation_factor_of(i, t);
+        degradation_scale(e, (t - self.cells.death_time[i]) / self.config.model.degradation_time)
+    }
+
+    /// E of cell i at time t; under protocol "relabel" all cells share one E during t < 0.
+    fn degradation_factor_of(&self, i: usize, t: f64) -> f64 {
+        if self.config.init.protocol == InitProtocol::Relabel && t < 0.0 {
+            self.config.init.equilibration_degradation_factor
+        } else {
+            self.config.clones[self.cells.clone[i] as usize].degradation_factor
+        }
+    }
+
+    /// e_i and node positions from (c, phi, b).
+    fn refresh_geometry(&mut self) {
+        let one_d = self.domain.is_1d();
+        let n = self.cells.len();
+        let w = &mut self.work;
+        w.axis.resize(n, [0.0, 0.0]);
+        w.nodes.resize(2 * n, [0.0, 0.0]);
+        for i in 0..n {
+            let e = Cells::axis(self.cells.angle[i], one_d);
+            let (c, h) = (self.cells.center[i], 0.5 * self.cells.separation[i]);
+            w.axis[i] = e;
+            w.nodes[2 * i] = [c[0] + h * e[0], c[1] + h * e[1]];
+            w.nodes[2 * i + 1] = [c[0] - h * e[0], c[1] - h * e[1]];
+        }
+    }
+
+    /// Contact, wall and backbone forces of the current state into the work buffers.
+    fn compute_forces(&mut self) {
+        let t = self.time();
+        let n = self.cells.len();
+        let m = &self.config.model;
+        let mut factors = std::mem::take(&mut self.work.factors);
+        factors.weight.clear();
+        factors.scale.clear();
+        for i in 0..n {
+            factors.weight.push(node_weight(self.cells.growth_progress[i], m.node_weight_at_birth));
+            factors.scale.push(self.scale_of(i, t));
+        }
+        let w = &mut self.work;
+        w.neighbors.ensure(&w.nodes, &self.domain);
+        w.node_force.resize(2 * n, [0.0, 0.0]);
+        let ctx = ContactContext {
+            params: m,
+            domain: &self.domain,
+            factors: &factors,
+            ids: &self.cells.id,
+            seed: self.seed,
+            step: self.step,
+        };
+        forces::node_forces(&ctx, &w.nodes, &w.neighbors, &mut w.node_force);
+        let k_int = m.internal_hardness_factor * m.hertz_stiffness;
+        w.backbone.clear();
+        for i in 0..n {
+            let rest = 2.0 * m.node_radius * self.cells.growth_progress[i];
+            let mut f = forces::backbone_force(k_int, rest, self.cells.separation[i], m.backbone_extension);
+            if m.degrade_backbone {
+                f *= factors.scale[i];
+            }
+            w.backbone.push(f);
+        }
+        self.work.factors = factors;
+    }
+
+    fn step_once(&mut self) -> Result<(), SimulationError> {
+        self.compute_forces();
+        let n = self.cells.len();
+        self.work.displacement.resize(n, 0.0);
+        let w = &mut self.work;
+        let inp = StepInput {
+            mobility: self.mobility,
+            domain: &self.domain,
+            dt: self.config.dt,
+            axis: &w.axis,
+            node_force: &w.node_force,
+            backbone: &w.backbone,
+        };
+        integrate::euler_step(
+            &inp,
+            &mut self.cells.center,
+            &mut self.cells.angle,
+            &mut self.cells.separation,
+            &mut w.displacement,
+        );
+        self.check_displacements()?;
+        let changed = if self.config.model.lifecycle { self.lifecycle() } else { false };
+        self.step += 1;
+        self.refresh_geometry();
+        if changed {
+            self.work.neighbors.invalidate();
+        }
+        Ok(())
+    }
+
+    /// A NaN, or a node that moved more than a node radius in one step, stops the run.
+    fn check_displacements(&self) -> Result<(), SimulationError> {
+        let limit = self.config.model.node_radius;
+        let one_d = self.domain.is_1d();
+        for (i, &bound) in self.work.displacement.iter().enumerate() {
+            if bound <= limit {
+                continue;
+            }
+            // the bound is conservative: measure the real node displacement before failing
+            let new = self.cells.nodes_of(i, one_d);
+            let mut moved: f64 = 0.0;
+            for k in 0..2 {
+                let old = self.work.nodes[2 * i + k];
+                let d = self.domain.min_image([new[k][0] - old[0], new[k][1] - old[1]]);
+                moved = if moved.is_nan() { moved } else { moved.max((d[0] * d[0] + d[1] * d[1]).sqrt()) };
+                if d[0].is_nan() || d[1].is_nan() {
+                    moved = f64::NAN;
+                }
+            }
+            if moved <= limit {
+                continue;
+            }
+            let f = [self.work.node_force[2 * i], self.work.node_force[2 * i + 1]];
+            let fmax = f.iter().map(|v| (v[0] * v[0] + v[1] * v[1]).sqrt()).fold(0.0, f64::max);
+            let what = if moved.is_nan() {
+                "got a non-finite position (NaN)".to_string()
+            } else {
+                format!("moved a node by {moved:.3} > node radius {limit} in one step")
+            };
+            return Err(SimulationError(format!(
+                "step {} (t = {:.6}): cell id {} (index {i}) {what}; its largest node force is {fmax:.4e} and its backbone force {:.4e}. Likely cause: the time step dt = {} is too large for these forces (reduce dt), or the initial cells overlap too much.",
+                self.step,
+                self.time(),
+                self.cells.id[i],
+                self.work.backbone[i],
+                self.config.dt
+            )));
+        }
+        Ok(())
+    }
+
+    /// Growth, death, division and removal at the end of a step; true if cells were added or
+    /// removed.
+    fn lifecycle(&mut self) -> bool {
+        let m = &self.config.model;
+        let dt = self.config.dt;
+        let t_next = self.time_at(self.step + 1);
+        let c = &mut self.cells;
+        for i in 0..c.len() {
+            if c.alive[i] {
+                c.growth_progress[i] += dt * c.growth_rate[i] * growth_regulation(self.work.backbone[i], m.stall_force, m.growth_steepness);
+                if c.scheduled_death[i] <= t_next {
+                    c.alive[i] = false;
+                    c.death_time[i] = t_next;
+                }
+            }
+        }
+        let mut changed = false;
+        for i in 0..self.cells.len() {
+            if self.cells.alive[i] && self.cells.growth_progress[i] >= 1.0 {
+                self.divide(i, t_next);
+                changed = true;
+            }
+        }
+        let t_deg = self.config.model.degradation_time;
+        let keep: Vec<bool> =
+            (0..self.cells.len()).map(|i| self.cells.alive[i] || t_next - self.cells.death_time[i] < t_deg - 0.5 * dt).collect();
+        if keep.iter().any(|k| !k) {
+            self.cells.retain(&keep);
+            changed = true;
+        }
+        if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && t_next >= 0.0 {
+            self.relabel_all();
+        }
+        changed
+    }
+
+    /// Division at g >= 1 (spec 5): two daughters at the mother's node positions, b = 0,
+    /// g = g_mother - 1, the mother's orientation; daughter P takes the mother's slot.
+    fn divide(&mut self, i: usize, t: f64) {
+        let one_d = self.domain.is_1d();
+        let mother = self.cells.get(i);
+        let nodes = self.cells.nodes_of(i, one_d);
+        let inherit = t >= 0.0 || self.config.init.protocol == InitProtocol::Relabel;
+        for (k, x) in nodes.into_iter().enumerate() {
+            let id = self.next_id;
+            self.next_id += 1;
+            let m = &self.config.model;
+            let mut angle = mother.angle;
+            if m.division_angle_noise > 0.0 && !one_d {
+                angle += m.division_angle_noise * (2.0 * rng::uniform(self.seed, 0, Purpose::DivisionAngle, id) - 1.0);
+            }
+            let daughter = Cell {
+                id,
+                parent: mother.id as i64,
+                clone: if inherit { mother.clone } else { self.random_clone(Purpose::Label, id) },
+                center: self.domain.wrap(x),
+                angle,
+                separation: 0.0,
+                growth_progress: mother.growth_progress - 1.0,
+                growth_rate: self.newborn_growth_rate(id),
+                alive: true,
+                death_time: f64::NAN,
+                scheduled_death: self.lifetime_end(id, t),
+            };
+            if k == 0 {
+                self.cells.set(i, daughter);
+            } else {
+                self.cells.push(daughter);
+            }
+        }
+    }
+
+    fn relabel_all(&mut self) {
+        for i in 0..self.cells.len() {
+            self.cells.clone[i] = self.random_clone(Purpose::Relabel, self.cells.id[i]);
+        }
+    }
+
+    fn random_clone(&self, purpose: Purpose, id: u64) -> u32 {
+        let n = self.config.clones.len();
+        ((rng::uniform(self.seed, 0, purpose, id) * n as f64) as usize).min(n - 1) as u32
+    }
+
+    fn newborn_growth_rate(&self, id: u64) -> f64 {
+        let m = &self.config.model;
+        if m.growth_rate_noise == 0.0 {
+            return m.growth_rate;
+        }
+        m.growth_rate * (1.0 + m.growth_rate_noise * (2.0 * rng::uniform(self.seed, 0, Purpose::GrowthRate, id) - 1.0))
+    }
+
+    /// Constant death rate k_death as an exponential lifetime drawn at birth: the first step
+    /// end at or after it is the death step, which has the per-step probability 1 - e^{-k dt}.
+    fn lifetime_end(&self, id: u64, birth: f64) -> f64 {
+        let k = self.config.model.death_rate;
+        if k == 0.0 {
+            return f64::INFINITY;
+        }
+        let u = rng::uniform(self.seed, 0, Purpose::Lifetime, id);
+        birth - (1.0 - u).ln() / k
+    }
+
+    /// Random sequential addition of non-overlapping cells with random angle and g, b = 2R g.
+    fn fill(&mut self) -> Result<(), ConfigError> {
+        const TRIES: u64 = 1000;
+        let target = ((self.config.init.density * self.domain.measure()).round() as u64).max(1);
+        let r = self.config.model.node_radius;
+        let one_d = self.domain.is_1d();
+        let t0 = self.origin;
+        let mut occupied = Occupancy::new(&self.domain, 2.0 * r);
+        for id in 0..target {
+            let mut found = None;
+            for attempt in 0..TRIES {
+                let [u1, u2] = rng::uniform2(self.seed, attempt, Purpose::FillPosition, id);
+                let [u3, g] = rng::uniform2(self.seed, attempt, Purpose::FillShape, id);
+                let center = match self.domain {
+                    Domain::Periodic1D { length } => [u1 * length, 0.0],
+                    Domain::Periodic2D { size } => [u1 * size[0], u2 * size[1]],
+                    Domain::Disk { radius } => {
+                        let (rho, th) = ((radius - 2.0 * r) * u1.sqrt(), TAU * u2);
+                        [rho * th.cos(), rho * th.sin()]
+                    }
+                };
+                let angle = if one_d { if u3 < 0.5 { 0.0 } else { PI } } else { TAU * u3 - PI };
+                let e = Cells::axis(angle, one_d);
+                let h = r * g;
+                let nodes = [[center[0] + h * e[0], center[1] + h * e[1]], [center[0] - h * e[0], center[1] - h * e[1]]];
+                let inside = match self.domain {
+                    Domain::Disk { radius } => nodes.iter().all(|x| (x[0] * x[0] + x[1] * x[1]).sqrt() + r <= radius),
+                    _ => true,
+                };
+                if inside && nodes.iter().all(|&x| occupied.is_free(&self.domain, x)) {
+                    found = Some((center, angle, g, nodes));
+                    break;
+                }
+            }
+            let Some((center, angle, g, nodes)) = found else {
+                return Err(ConfigError::value(
+                    "init.density",
+                    self.config.init.density,
+                    &format!("is too high: placed only {id} of {target} non-overlapping cells; use a lower density"),
+                ));
+            };
+            nodes.iter().for_each(|&x| occupied.insert(&self.domain, x));
+            let cell = Cell {
+                id,
+                parent: -1,
+                clone: self.random_clone(Purpose::Label, id),
+                center: self.domain.wrap(center),
+                angle,
+                separation: 2.0 * r * g,
+                growth_progress: g,
+                growth_rate: self.newborn_growth_rate(id),
+                alive: true,
+                death_time: f64::NAN,
+                scheduled_death: self.lifetime_end(id, t0),
+            };
+            self.cells.push(cell);
+        }
+        self.next_id = target;
+        Ok(())
+    }
+
+    /// Validate one user-given cell (from_state), naming the offending field and row.
+    fn check_cell(&self, k: usize, c: &mut Cell, time: f64) -> Result<(), ConfigError> {
+        let bad = |field: &str, msg: String| ConfigError::new(format!("{field}[{k}]"), msg);
+        if c.clone as usize >= self.config.clones.len() {
+            return Err(bad("clone", format!("{} is not a clone index (the config has {} clones)", c.clone, self.config.clones.len())));
+        }
+        if !(c.center[0].is_finite() && c.center[1].is_finite()) {
+            return Err(bad("center", format!("{:?} must be finite", c.center)));
+        }
+        if !c.angle.is_finite() {
+            return Err(bad("angle", format!("{} must be finite", c.angle)));
+        }
+        if !(c.separation.is_finite() && c.separation >= 0.0) {
+            return Err(bad("separation", format!("{} must be finite and >= 0", c.separation)));
+        }
+        if !(c.growth_progress.is_finite() && (0.0..=1.0).contains(&c.growth_progress)) {
+            return Err(bad("growth_progress", format!("{} must lie in [0, 1]", c.growth_progress)));
+        }
+        if c.alive {
+            if !c.death_time.is_nan() {
+                return Err(bad("death_time", format!("{} must be NaN for an alive cell", c.death_time)));
+            }
+        } else if !(c.death_time.is_finite() && c.death_time <= time) {
+            return Err(bad("death_time", format!("{} must be finite and <= the state's time {time} for a dead cell", c.death_time)));
+        }
+        match self.domain {
+            Domain::Periodic1D { .. } => {
+                if c.center[1] != 0.0 {
+                    return Err(bad("center", format!("y = {} must be 0 in geometry periodic-1d", c.center[1])));
+                }
+                if c.angle.sin().abs() > 1e-9 {
+                    return Err(bad("angle", format!("{} must be 0 or pi in geometry periodic-1d", c.angle)));
+                }
+                c.angle = if c.angle.cos() > 0.0 { 0.0 } else { PI };
+            }
+            Domain::Disk { radius } => {
+                let rho = (c.center[0].powi(2) + c.center[1].powi(2)).sqrt();
+                if rho > radius {
+                    return Err(bad("center", format!("{:?} lies outside the disk of radius {radius}", c.center)));
+                }
+            }
+            Domain::Periodic2D { .. } => {}
+        }
+        c.center = self.domain.wrap(c.center);
+        Ok(())
+    }
+}
+
+/// Node positions placed so far, hashed into squares of side >= one node diameter, so that
+/// the random fill tests each trial against its neighbourhood only.
+struct Occupancy {
+    diameter: f64,
+    width: Vec2,
+    /// Squares per periodic axis (0 = not periodic).
+    count: [i64; 2],
+    squares: HashMap<(i64, i64), Vec<Vec2>>,
+}
+
+impl Occupancy {
+    fn new(domain: &Domain, diameter: f64) -> Self {
+        let per = domain.periods();
+        let mut width = [diameter; 2];
+        let mut count = [0; 2];
+        for a in 0..2 {
+            if per[a] > 0.0 {
+                count[a] = ((per[a] / diameter).floor() as i64).max(1);
+                width[a] = per[a] / count[a] as f64;
+            }
+        }
+        Occupancy { diameter, width, count, squares: HashMap::new() }
+    }
+
+    fn square(&self, x: Vec2, offset: [i64; 2]) -> (i64, i64) {
+        let k = |a: usize| {
+            let v = (x[a] / self.width[a]).floor() as i64 + offset[a];
+            if self.count[a] > 0 { v.rem_euclid(self.count[a]) } else { v }
+        };
+        (k(0), k(1))
+    }
+
+    fn is_free(&self, domain: &Domain, x: Vec2) -> bool {
+        let x = domain.wrap(x);
+        let d2 = self.diameter * self.diameter;
+        (-1..=1).all(|dx| {
+            (-1..=1).all(|dy| {
+                self.squares.get(&self.square(x, [dx, dy])).is_none_or(|list| {
+                    list.iter().all(|y| {
+                        let d = domain.min_image([x[0] - y[0], x[1] - y[1]]);
+                        d[0] * d[0] + d[1] * d[1] >= d2
+                    })
+                })
+            })
+        })
+    }
+
+    fn insert(&mut self, domain: &Domain, x: Vec2) {
+        let x = domain.wrap(x);
+        self.squares.entry(self.square(x, [0, 0])).or_default().push(x);
+    }
+}

@@ -1,0 +1,98 @@
+"""Type stub of the compiled engine binding `turnover._core` (crates/turnover-py).
+
+The binding is thin: configuration parsing, validation and defaults, the physics and the
+checkpoint format live in the Rust crate `turnover-core`. Python code should use the public
+wrappers in `turnover` (Config, Simulation, State) rather than this module directly.
+"""
+
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+__version__: str
+
+class ConfigError(ValueError):
+    """A configuration value is missing, unknown, of the wrong type or out of range."""
+
+class CheckpointError(ValueError):
+    """A checkpoint is truncated, corrupted, of another schema version or not a checkpoint."""
+
+class SimulationError(RuntimeError):
+    """The simulation cannot continue (NaN, blow-up, ...); the message names step and cell."""
+
+def default_config() -> dict[str, Any]:
+    """Every default value, as a nested dict (no clones: they have no default)."""
+
+def resolve_config(data: dict[str, Any]) -> dict[str, Any]:
+    """Validate a nested config dict, fill defaults, return the resolved dict.
+
+    Raises ConfigError naming the field, the value and what is allowed."""
+
+def parse_config_toml(text: str, source: str) -> dict[str, Any]:
+    """Parse TOML text (source: a path or label used in error messages) and resolve it."""
+
+def config_to_toml(data: dict[str, Any]) -> str:
+    """The resolved config as TOML text (inf and -inf written as TOML inf)."""
+
+def degradation_scale(e: float, g: float, threshold: float = 0.1) -> float:
+    """S(E, g_deg), spec 6.2 (corrected formula); E may be +-inf."""
+
+def degradation_rate(e: float, degradation_time: float = 10.0, threshold: float = 0.1) -> float:
+    """k_deg(E), spec 6.3 (corrected sign); +inf for E = +inf."""
+
+def growth_regulation(force: float, stall_force: float = 3.16, steepness: float = 5.0) -> float:
+    """G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), spec 5."""
+
+def node_weight(g: float, weight_at_birth: float = 0.5) -> float:
+    """w(g) = w0 + (1 - w0) g, spec 3.2."""
+
+class Engine:
+    """One simulation: the Rust `Simulation` behind a Python handle."""
+
+    def __init__(self, config: dict[str, Any], seed: int) -> None:
+        """Random fill at t = -equilibration_time (spec 8, protocol chosen by config)."""
+
+    @staticmethod
+    def from_state(config: dict[str, Any], seed: int, time: float, cells: dict[str, npt.NDArray[Any]]) -> Engine:
+        """Start from given cells. Keys: id (int64), clone (int64), center (n,2), angle (n,),
+        separation (n,), growth_progress (n,), alive (bool), death_time (n,; NaN if alive),
+        parent (int64; -1 none). Raises ConfigError for inconsistent arrays."""
+
+    @staticmethod
+    def from_checkpoint(data: bytes) -> Engine:
+        """Restore a checkpoint written by `checkpoint()`. Raises CheckpointError."""
+
+    def checkpoint(self) -> bytes:
+        """Versioned, digested, data-only snapshot of everything the trajectory depends on."""
+
+    def advance(self, steps: int) -> None:
+        """Take `steps` time steps (GIL released). Raises SimulationError on blow-up."""
+
+    def steps_until(self, time: float) -> int:
+        """Number of steps from the current time to reach `time` (0 if already there)."""
+
+    @property
+    def time(self) -> float: ...
+    @property
+    def step(self) -> int: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def cell_count(self) -> int: ...
+    @property
+    def dt(self) -> float: ...
+    def config(self) -> dict[str, Any]:
+        """The resolved config of this simulation."""
+
+    def state(self) -> dict[str, Any]:
+        """Keys: time (float), id, clone, parent (int64, n), center (n,2), angle, separation,
+        growth_progress, death_time (n,), alive (bool n), nodes (n,2,2): [cell, P/N, xy]."""
+
+    def forces(self) -> dict[str, np.ndarray]:
+        """Forces of the current state without stepping: node_forces (n,2,2) external
+        (contact + wall) force per node, backbone_force (n,) F_int (positive = compressed)."""
+
+    def observe(self) -> dict[str, Any]:
+        """Per-clone counts of the current state: alive, dead, interacting (alive + dead with
+        S >= effective_removal_threshold), each int64 (n_clones,)."""
