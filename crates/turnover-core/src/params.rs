@@ -42,8 +42,10 @@ impl Default for Config {
 #[serde(rename_all = "kebab-case")]
 pub enum GeometryKind {
     /// Ring of length `length` (default 1000) [SEED].
+    #[serde(rename = "periodic-1d")]
     Periodic1d,
     /// Box `size` (default 50 x 50), periodic in x and y [SEED].
+    #[serde(rename = "periodic-2d")]
     Periodic2d,
     /// Disk of radius `radius` (default 25) with a rigid wall [SEED].
     Disk,
