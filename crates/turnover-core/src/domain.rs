@@ -49,10 +49,8 @@ impl Domain {
     #[inline]
     pub fn min_image(&self, d: Vec2) -> Vec2 {
         match *self {
-            Domain::Periodic1D { length } => [d[0] - length * (d[0] / length).round(), d[1]],
-            Domain::Periodic2D { size } => {
-                [d[0] - size[0] * (d[0] / size[0]).round(), d[1] - size[1] * (d[1] / size[1]).round()]
-            }
+            Domain::Periodic1D { length } => [min_image_1(d[0], length), d[1]],
+            Domain::Periodic2D { size } => [min_image_1(d[0], size[0]), min_image_1(d[1], size[1])],
             Domain::Disk { .. } => d,
         }
     }
@@ -61,9 +59,43 @@ impl Domain {
     #[inline]
     pub fn wrap(&self, x: Vec2) -> Vec2 {
         match *self {
-            Domain::Periodic1D { length } => [x[0].rem_euclid(length), x[1]],
-            Domain::Periodic2D { size } => [x[0].rem_euclid(size[0]), x[1].rem_euclid(size[1])],
+            Domain::Periodic1D { length } => [wrap_1(x[0], length), x[1]],
+            Domain::Periodic2D { size } => [wrap_1(x[0], size[0]), wrap_1(x[1], size[1])],
             Domain::Disk { .. } => x,
         }
+    }
+}
+
+/// Minimum image along one periodic axis. Separations of nodes are almost always within one
+/// period, so two comparisons replace a division and a rounding (a libm call on baseline x86-64).
+#[inline]
+fn min_image_1(d: f64, period: f64) -> f64 {
+    let half = 0.5 * period;
+    let x = if d > half {
+        d - period
+    } else if d < -half {
+        d + period
+    } else {
+        return d;
+    };
+    if x.abs() > half {
+        d - period * (d / period).round()
+    } else {
+        x
+    }
+}
+
+/// x mapped into [0, period).
+#[inline]
+fn wrap_1(x: f64, period: f64) -> f64 {
+    if (0.0..period).contains(&x) {
+        return x;
+    }
+    let y = x.rem_euclid(period);
+    // rem_euclid may round up to `period` itself for tiny negative x
+    if y < period {
+        y
+    } else {
+        0.0
     }
 }

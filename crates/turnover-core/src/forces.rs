@@ -81,46 +81,48 @@ pub struct ContactContext<'a> {
 }
 
 /// External force (contacts + wall) on every node into `out` (len = nodes.len()).
+///
+/// The contact test is branch-free (a non-contact adds exactly +-0): with about ten listed
+/// neighbours per node of which half touch, a branch would be mispredicted half of the time.
 pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborList, out: &mut [Vec2]) {
     let p = ctx.params;
     let contact = 2.0 * p.node_radius;
-    let contact2 = contact * contact;
     let k = p.hertz_stiffness;
     let k_wall = p.wall_k();
     let one_d = ctx.domain.is_1d();
+    let product = p.dead_contact_rule == DeadContactRule::Product;
+    // w_i S_i per cell: W_ij = a_i a_j under the product rule
+    let a: Vec<f64> = (0..ctx.factors.weight.len()).map(|i| ctx.factors.wall_weight(i)).collect();
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, forces)| {
         for (offset, f_out) in forces.iter_mut().enumerate() {
-            let a = chunk * CHUNK + offset;
-            let i = a / 2;
-            let x = nodes[a];
+            let node = chunk * CHUNK + offset;
+            let i = node / 2;
+            let x = nodes[node];
             let mut f = [0.0, 0.0];
-            for &b in neighbors.of(a) {
-                let b = b as usize;
-                let y = nodes[b];
+            for &other in neighbors.of(node) {
+                let other = other as usize;
+                let y = nodes[other];
                 let d = ctx.domain.min_image([x[0] - y[0], x[1] - y[1]]);
-                let r2 = d[0] * d[0] + d[1] * d[1];
-                if r2 >= contact2 {
-                    continue;
-                }
-                let w = ctx.factors.pair_weight(i, b / 2, p.dead_contact_rule);
-                let r = r2.sqrt();
-                if r > 0.0 {
-                    let m = hertz(k, w, contact - r) / r;
-                    f[0] += m * d[0];
-                    f[1] += m * d[1];
-                } else {
-                    let node_label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
-                    let u = coincident_direction(ctx.seed, ctx.step, node_label(a), node_label(b), one_d);
+                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
+                let w = if product { a[i] * a[other / 2] } else { ctx.factors.pair_weight(i, other / 2, p.dead_contact_rule) };
+                if r == 0.0 {
+                    let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
+                    let u = coincident_direction(ctx.seed, ctx.step, label(node), label(other), one_d);
                     let m = hertz(k, w, contact);
                     f[0] += m * u[0];
                     f[1] += m * u[1];
+                    continue;
                 }
+                let delta = (contact - r).max(0.0);
+                let m = k * w * delta * delta.sqrt() / r;
+                f[0] += m * d[0];
+                f[1] += m * d[1];
             }
             if let Domain::Disk { radius } = *ctx.domain {
                 let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
                 let delta = rho + p.node_radius - radius;
                 if delta > 0.0 {
-                    let m = hertz(k_wall, ctx.factors.wall_weight(i), delta) / rho;
+                    let m = hertz(k_wall, a[i], delta) / rho;
                     f[0] -= m * x[0];
                     f[1] -= m * x[1];
                 }
