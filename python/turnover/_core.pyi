@@ -54,7 +54,9 @@ class Engine:
         """Random fill at t = -equilibration_time (spec 8, protocol chosen by config)."""
 
     @staticmethod
-    def from_state(config: dict[str, Any], seed: int, time: float, cells: dict[str, npt.NDArray[Any]]) -> Engine:
+    def from_state(
+        config: dict[str, Any], seed: int, time: float, cells: dict[str, npt.NDArray[Any]]
+    ) -> Engine:
         """Start from given cells. Keys: id (int64), clone (int64), center (n,2), angle (n,),
         separation (n,), growth_progress (n,), alive (bool), death_time (n,; NaN if alive),
         parent (int64; -1 none). Raises ConfigError for inconsistent arrays."""
@@ -94,5 +96,12 @@ class Engine:
         (contact + wall) force per node, backbone_force (n,) F_int (positive = compressed)."""
 
     def observe(self) -> dict[str, Any]:
-        """Per-clone counts of the current state: alive, dead, interacting (alive + dead with
-        S >= effective_removal_threshold), each int64 (n_clones,)."""
+        """What the paper measures, of the current state (spec section 9), as sums:
+        time (float), step (int); per clone (n_clones,): alive, dead, interacting (int64; alive
+        + dead with S >= effective_removal_threshold), backbone_force_alive, backbone_force_dead
+        (float64: sums of F_int); (2, 2) tensors virial_contact (sum over contacting node pairs
+        of r (x) F), virial_backbone (sum of b f_s e (x) e), virial_wall (sum of x (x) F_wall);
+        wall_force (sum of |F_wall|). In the disk also: annulus_edges (n_a + 1,), and per annulus
+        (n_a,) or (n_a, n_clones): annulus_alive, annulus_dead (area-weighted counts),
+        annulus_virial (area-weighted virial shares), annulus_backbone_force_alive,
+        annulus_nematic (sum of w phi), annulus_weight (sum of w)."""

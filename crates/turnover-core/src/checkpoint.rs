@@ -74,7 +74,8 @@ pub fn decode(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(err("is corrupted (CRC-32 digest mismatch)".into()));
     }
     let p: Payload = bincode::deserialize(&bytes[20..end]).map_err(|e| err(format!("is corrupted (payload: {e})")))?;
-    let config = Config::from_toml(&p.config, "checkpoint config").map_err(|e| err(format!("holds an invalid config: {e}")))?;
+    let config =
+        Config::from_toml(&p.config, "checkpoint config").map_err(|e| err(format!("holds an invalid config: {e}")))?;
     check_cells(&p.cells, config.clones.len()).map_err(err)?;
     Simulation::restore(config, p.seed, p.origin, p.step, p.next_id, p.cells)
         .map_err(|e| err(format!("cannot be restored: {e}")))

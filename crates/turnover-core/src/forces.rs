@@ -104,7 +104,11 @@ pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborLis
                 let y = nodes[other];
                 let d = ctx.domain.min_image([x[0] - y[0], x[1] - y[1]]);
                 let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                let w = if product { a[i] * a[other / 2] } else { ctx.factors.pair_weight(i, other / 2, p.dead_contact_rule) };
+                let w = if product {
+                    a[i] * a[other / 2]
+                } else {
+                    ctx.factors.pair_weight(i, other / 2, p.dead_contact_rule)
+                };
                 if r == 0.0 {
                     let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
                     let u = coincident_direction(ctx.seed, ctx.step, label(node), label(other), one_d);

@@ -97,8 +97,15 @@ pub fn euler_step(
             for k in 0..c.len() {
                 let i = chunk * CHUNK + k;
                 let e = inp.axis[i];
-                let (v, omega, vb) =
-                    velocities(&inp.mobility, e, b[k], inp.node_force[2 * i], inp.node_force[2 * i + 1], inp.backbone[i], one_d);
+                let (v, omega, vb) = velocities(
+                    &inp.mobility,
+                    e,
+                    b[k],
+                    inp.node_force[2 * i],
+                    inp.node_force[2 * i + 1],
+                    inp.backbone[i],
+                    one_d,
+                );
                 let dc = [inp.dt * v[0], inp.dt * v[1]];
                 let dphi = inp.dt * omega;
                 let db = inp.dt * vb;

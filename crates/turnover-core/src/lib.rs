@@ -5,6 +5,9 @@
 //!
 //! The model is specified in `docs/model-spec.md`; every function cites its section.
 
+// Structure-of-arrays code reads best indexing several arrays by one cell index.
+#![allow(clippy::needless_range_loop)]
+
 pub mod checkpoint;
 pub mod domain;
 pub mod error;
@@ -12,14 +15,17 @@ pub mod forces;
 pub mod integrate;
 pub mod lifecycle;
 pub mod neighbors;
+pub mod observe;
 pub mod params;
 pub mod rng;
+pub mod shape;
 pub mod simulation;
 pub mod state;
 
 pub use error::{CheckpointError, ConfigError, SimulationError};
+pub use observe::Observation;
 pub use params::Config;
-pub use simulation::{Counts, ForceReport, Simulation};
+pub use simulation::{ForceReport, Simulation};
 pub use state::{Cell, Cells};
 
 /// Version of this crate (also the Python package's version).

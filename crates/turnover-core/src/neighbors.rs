@@ -138,8 +138,8 @@ impl NeighborList {
             let limit = self.half_skin * self.half_skin;
             let moved = nodes.par_iter().zip(self.reference.par_iter()).any(|(x, r)| {
                 let d = domain.min_image([x[0] - r[0], x[1] - r[1]]);
-                // `!(<=)` also catches NaN
-                !(d[0] * d[0] + d[1] * d[1] <= limit)
+                let d2 = d[0] * d[0] + d[1] * d[1];
+                d2.is_nan() || d2 > limit
             });
             if !moved {
                 return false;

@@ -2,6 +2,8 @@
 //! validation. Names follow the "Names" table of `docs/model-spec.md`; sources are given per
 //! field as [SEED] (paper), [INFERRED], [INPARTS] or [PROPOSED] (a documented choice).
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use crate::error::ConfigError;
@@ -21,6 +23,7 @@ pub struct Config {
     pub init: InitParams,
     pub run: RunParams,
     pub neighbors: NeighborParams,
+    pub observe: ObserveParams,
 }
 
 impl Default for Config {
@@ -34,6 +37,7 @@ impl Default for Config {
             init: InitParams::default(),
             run: RunParams::default(),
             neighbors: NeighborParams::default(),
+            observe: ObserveParams::default(),
         }
     }
 }
@@ -228,6 +232,35 @@ impl Default for NeighborParams {
     }
 }
 
+/// What is recorded and how often (spec section 9). Used by the run driver; the engine reads
+/// `annulus_count`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ObserveParams {
+    /// Time between observations (from the start, on the grid t = k every).
+    pub every: f64,
+    /// Time between GSD snapshots of the full state; 0 = none.
+    pub snapshot_every: f64,
+    /// Time between checkpoints (and rewrites of the observables file).
+    pub checkpoint_every: f64,
+    /// n_a, equal-area annuli of the disk [SEED equal area; PROPOSED 10].
+    pub annulus_count: usize,
+    /// Named groups of annuli; default wall = outermost, bulk = innermost [PROPOSED].
+    pub regions: BTreeMap<String, Vec<usize>>,
+}
+
+impl Default for ObserveParams {
+    fn default() -> Self {
+        ObserveParams {
+            every: 5.0,
+            snapshot_every: 0.0,
+            checkpoint_every: 100.0,
+            annulus_count: 10,
+            regions: BTreeMap::new(),
+        }
+    }
+}
+
 impl Config {
     /// Parse TOML text; `source` (a path or label) goes into error messages.
     pub fn from_toml(text: &str, source: &str) -> Result<Config, ConfigError> {
@@ -258,6 +291,11 @@ impl Config {
     /// Fill the geometry defaults and validate every value.
     pub fn resolve(mut self) -> Result<Config, ConfigError> {
         self.geometry = self.geometry.resolve()?;
+        let o = &mut self.observe;
+        if o.regions.is_empty() && o.annulus_count > 0 {
+            o.regions.insert("wall".into(), vec![o.annulus_count - 1]);
+            o.regions.insert("bulk".into(), vec![0]);
+        }
         if self.model.wall_stiffness.is_none() {
             self.model.wall_stiffness = Some(self.model.hertz_stiffness);
         }
@@ -279,17 +317,27 @@ impl Config {
             return Err(ConfigError::value("dt", self.dt, "must be <= 0.1 (explicit Euler)"));
         }
         if self.clones.is_empty() {
-            return Err(ConfigError::new("clones", "at least one clone is required ([[clones]] name, degradation_factor)"));
+            return Err(ConfigError::new(
+                "clones",
+                "at least one clone is required ([[clones]] name, degradation_factor)",
+            ));
         }
         for (k, c) in self.clones.iter().enumerate() {
             if c.name.trim().is_empty() {
                 return Err(ConfigError::new(format!("clones[{k}].name"), "must not be empty"));
             }
             if c.degradation_factor.is_nan() {
-                return Err(ConfigError::value(format!("clones[{k}].degradation_factor"), f64::NAN, "must be a number (inf and -inf allowed)"));
+                return Err(ConfigError::value(
+                    format!("clones[{k}].degradation_factor"),
+                    f64::NAN,
+                    "must be a number (inf and -inf allowed)",
+                ));
             }
             if self.clones[..k].iter().any(|o| o.name == c.name) {
-                return Err(ConfigError::new(format!("clones[{k}].name"), format!("{:?} is used by two clones", c.name)));
+                return Err(ConfigError::new(
+                    format!("clones[{k}].name"),
+                    format!("{:?} is used by two clones", c.name),
+                ));
             }
         }
         positive("model.node_radius", m.node_radius)?;
@@ -310,9 +358,20 @@ impl Config {
         }
         non_negative("model.death_rate", m.death_rate)?;
         positive("model.degradation_time", m.degradation_time)?;
-        in_range("model.effective_removal_threshold", m.effective_removal_threshold, 0.0, 1.0, "must lie in (0, 1)", true)?;
+        in_range(
+            "model.effective_removal_threshold",
+            m.effective_removal_threshold,
+            0.0,
+            1.0,
+            "must lie in (0, 1)",
+            true,
+        )?;
         if m.effective_removal_threshold >= 1.0 {
-            return Err(ConfigError::value("model.effective_removal_threshold", m.effective_removal_threshold, "must lie in (0, 1)"));
+            return Err(ConfigError::value(
+                "model.effective_removal_threshold",
+                m.effective_removal_threshold,
+                "must lie in (0, 1)",
+            ));
         }
         non_negative("model.division_angle_noise", m.division_angle_noise)?;
         if !m.disk_rotational_drag && m.lifecycle {
@@ -326,9 +385,31 @@ impl Config {
         non_negative("run.equilibration_time", self.run.equilibration_time)?;
         finite("run.final_time", self.run.final_time)?;
         if self.run.final_time < -self.run.equilibration_time {
-            return Err(ConfigError::value("run.final_time", self.run.final_time, "must be >= -run.equilibration_time (the start time)"));
+            return Err(ConfigError::value(
+                "run.final_time",
+                self.run.final_time,
+                "must be >= -run.equilibration_time (the start time)",
+            ));
         }
         positive("neighbors.skin", self.neighbors.skin)?;
+        let o = &self.observe;
+        positive("observe.every", o.every)?;
+        non_negative("observe.snapshot_every", o.snapshot_every)?;
+        positive("observe.checkpoint_every", o.checkpoint_every)?;
+        if o.annulus_count == 0 {
+            return Err(ConfigError::new("observe.annulus_count", "must be >= 1"));
+        }
+        for (name, list) in &o.regions {
+            if list.is_empty() {
+                return Err(ConfigError::new(format!("observe.regions.{name}"), "must list at least one annulus"));
+            }
+            if let Some(&k) = list.iter().find(|&&k| k >= o.annulus_count) {
+                return Err(ConfigError::new(
+                    format!("observe.regions.{name}"),
+                    format!("annulus {k} does not exist (annuli are numbered 0 to {})", o.annulus_count - 1),
+                ));
+            }
+        }
         if self.neighbors.skin > 4.0 * m.node_radius {
             return Err(ConfigError::value("neighbors.skin", self.neighbors.skin, "must be <= 2 node diameters"));
         }
@@ -341,7 +422,11 @@ impl Config {
         let bin = 2.0 * self.model.node_radius + self.neighbors.skin;
         let check_side = |field: &str, v: f64| {
             if v < 3.0 * bin {
-                Err(ConfigError::value(field, v, &format!("is too small: a periodic side must be >= 3 (2R + skin) = {}", 3.0 * bin)))
+                Err(ConfigError::value(
+                    field,
+                    v,
+                    &format!("is too small: a periodic side must be >= 3 (2R + skin) = {}", 3.0 * bin),
+                ))
             } else {
                 Ok(())
             }
@@ -357,7 +442,11 @@ impl Config {
                 let r = self.geometry.radius.unwrap();
                 let min = 4.0 * self.model.node_radius;
                 if r < min {
-                    Err(ConfigError::value("geometry.radius", r, &format!("is too small: must be >= 4R = {min} to hold one cell")))
+                    Err(ConfigError::value(
+                        "geometry.radius",
+                        r,
+                        &format!("is too small: must be >= 4R = {min} to hold one cell"),
+                    ))
                 } else {
                     Ok(())
                 }
@@ -374,7 +463,10 @@ impl Geometry {
             GeometryKind::Disk => "disk",
         };
         let foreign = |field: &str, own: &str| {
-            ConfigError::new(format!("geometry.{field}"), format!("is not a parameter of kind {kind_name:?} (its size is `{own}`)"))
+            ConfigError::new(
+                format!("geometry.{field}"),
+                format!("is not a parameter of kind {kind_name:?} (its size is `{own}`)"),
+            )
         };
         match self.kind {
             GeometryKind::Periodic1d => {

@@ -11,6 +11,7 @@ use crate::forces::{self, ContactContext, ContactFactors};
 use crate::integrate::{self, Mobility, StepInput};
 use crate::lifecycle::{degradation_scale, growth_regulation, node_weight};
 use crate::neighbors::NeighborList;
+use crate::observe::{self, Observation, ObserveInput};
 use crate::params::{Config, InitProtocol};
 use crate::rng::{self, Purpose};
 use crate::state::{Cell, Cells};
@@ -22,15 +23,6 @@ pub struct ForceReport {
     pub node_forces: Vec<[Vec2; 2]>,
     /// F_int = f_s per cell, positive under compression.
     pub backbone_force: Vec<f64>,
-}
-
-/// Per-clone counts of the current state.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub struct Counts {
-    pub alive: Vec<u64>,
-    pub dead: Vec<u64>,
-    /// Alive plus dead with S >= effective_removal_threshold.
-    pub interacting: Vec<u64>,
 }
 
 /// One realisation of the model.
@@ -79,7 +71,10 @@ impl Simulation {
         for (k, mut c) in cells.into_iter().enumerate() {
             sim.check_cell(k, &mut c, time)?;
             if !seen.insert(c.id) {
-                return Err(ConfigError::new(format!("id[{k}]"), format!("{} appears twice; ids must be unique", c.id)));
+                return Err(ConfigError::new(
+                    format!("id[{k}]"),
+                    format!("{} appears twice; ids must be unique", c.id),
+                ));
             }
             c.growth_rate = sim.config.model.growth_rate;
             c.scheduled_death = sim.lifetime_end(c.id, time);
@@ -197,24 +192,22 @@ impl Simulation {
         }
     }
 
-    /// Counts per clone at the current time.
-    pub fn counts(&self) -> Counts {
-        let n = self.config.clones.len();
-        let mut c = Counts { alive: vec![0; n], dead: vec![0; n], interacting: vec![0; n] };
-        let t = self.time();
-        for i in 0..self.cells.len() {
-            let k = self.cells.clone[i] as usize;
-            if self.cells.alive[i] {
-                c.alive[k] += 1;
-                c.interacting[k] += 1;
-            } else {
-                c.dead[k] += 1;
-                if self.scale_of(i, t) >= self.config.model.effective_removal_threshold {
-                    c.interacting[k] += 1;
-                }
-            }
-        }
-        c
+    /// What the paper measures, of the current state (spec section 9).
+    pub fn observe(&mut self) -> Observation {
+        let pool = Arc::clone(&self.pool);
+        pool.install(|| self.compute_forces());
+        let w = &self.work;
+        observe::collect(&ObserveInput {
+            config: &self.config,
+            domain: &self.domain,
+            time: self.time(),
+            cells: &self.cells,
+            nodes: &w.nodes,
+            axis: &w.axis,
+            neighbors: &w.neighbors,
+            factors: &w.factors,
+            backbone: &w.backbone,
+        })
     }
 
     /// S_i at time t (1 while alive).
@@ -328,15 +321,13 @@ impl Simulation {
             }
             // the bound is conservative: measure the real node displacement before failing
             let new = self.cells.nodes_of(i, one_d);
-            let mut moved: f64 = 0.0;
-            for k in 0..2 {
-                let old = self.work.nodes[2 * i + k];
-                let d = self.domain.min_image([new[k][0] - old[0], new[k][1] - old[1]]);
-                moved = if moved.is_nan() { moved } else { moved.max((d[0] * d[0] + d[1] * d[1]).sqrt()) };
-                if d[0].is_nan() || d[1].is_nan() {
-                    moved = f64::NAN;
-                }
-            }
+            let moved = (0..2)
+                .map(|k| {
+                    let old = self.work.nodes[2 * i + k];
+                    let d = self.domain.min_image([new[k][0] - old[0], new[k][1] - old[1]]);
+                    (d[0] * d[0] + d[1] * d[1]).sqrt()
+                })
+                .fold(0.0, |m: f64, x| if m.is_nan() || x.is_nan() { f64::NAN } else { m.max(x) });
             if moved <= limit {
                 continue;
             }
@@ -368,7 +359,8 @@ impl Simulation {
         let c = &mut self.cells;
         for i in 0..c.len() {
             if c.alive[i] {
-                c.growth_progress[i] += dt * c.growth_rate[i] * growth_regulation(self.work.backbone[i], m.stall_force, m.growth_steepness);
+                c.growth_progress[i] +=
+                    dt * c.growth_rate[i] * growth_regulation(self.work.backbone[i], m.stall_force, m.growth_steepness);
                 if c.scheduled_death[i] <= t_next {
                     c.alive[i] = false;
                     c.death_time[i] = t_next;
@@ -383,8 +375,9 @@ impl Simulation {
             }
         }
         let t_deg = self.config.model.degradation_time;
-        let keep: Vec<bool> =
-            (0..self.cells.len()).map(|i| self.cells.alive[i] || t_next - self.cells.death_time[i] < t_deg - 0.5 * dt).collect();
+        let keep: Vec<bool> = (0..self.cells.len())
+            .map(|i| self.cells.alive[i] || t_next - self.cells.death_time[i] < t_deg - 0.5 * dt)
+            .collect();
         if keep.iter().any(|k| !k) {
             self.cells.retain(&keep);
             changed = true;
@@ -482,10 +475,19 @@ impl Simulation {
                         [rho * th.cos(), rho * th.sin()]
                     }
                 };
-                let angle = if one_d { if u3 < 0.5 { 0.0 } else { PI } } else { TAU * u3 - PI };
+                let angle = if one_d {
+                    if u3 < 0.5 {
+                        0.0
+                    } else {
+                        PI
+                    }
+                } else {
+                    TAU * u3 - PI
+                };
                 let e = Cells::axis(angle, one_d);
                 let h = r * g;
-                let nodes = [[center[0] + h * e[0], center[1] + h * e[1]], [center[0] - h * e[0], center[1] - h * e[1]]];
+                let nodes =
+                    [[center[0] + h * e[0], center[1] + h * e[1]], [center[0] - h * e[0], center[1] - h * e[1]]];
                 let inside = match self.domain {
                     Domain::Disk { radius } => nodes.iter().all(|x| (x[0] * x[0] + x[1] * x[1]).sqrt() + r <= radius),
                     _ => true,
@@ -526,7 +528,10 @@ impl Simulation {
     fn check_cell(&self, k: usize, c: &mut Cell, time: f64) -> Result<(), ConfigError> {
         let bad = |field: &str, msg: String| ConfigError::new(format!("{field}[{k}]"), msg);
         if c.clone as usize >= self.config.clones.len() {
-            return Err(bad("clone", format!("{} is not a clone index (the config has {} clones)", c.clone, self.config.clones.len())));
+            return Err(bad(
+                "clone",
+                format!("{} is not a clone index (the config has {} clones)", c.clone, self.config.clones.len()),
+            ));
         }
         if !(c.center[0].is_finite() && c.center[1].is_finite()) {
             return Err(bad("center", format!("{:?} must be finite", c.center)));
@@ -545,7 +550,10 @@ impl Simulation {
                 return Err(bad("death_time", format!("{} must be NaN for an alive cell", c.death_time)));
             }
         } else if !(c.death_time.is_finite() && c.death_time <= time) {
-            return Err(bad("death_time", format!("{} must be finite and <= the state's time {time} for a dead cell", c.death_time)));
+            return Err(bad(
+                "death_time",
+                format!("{} must be finite and <= the state's time {time} for a dead cell", c.death_time),
+            ));
         }
         match self.domain {
             Domain::Periodic1D { .. } => {
@@ -597,7 +605,11 @@ impl Occupancy {
     fn square(&self, x: Vec2, offset: [i64; 2]) -> (i64, i64) {
         let k = |a: usize| {
             let v = (x[a] / self.width[a]).floor() as i64 + offset[a];
-            if self.count[a] > 0 { v.rem_euclid(self.count[a]) } else { v }
+            if self.count[a] > 0 {
+                v.rem_euclid(self.count[a])
+            } else {
+                v
+            }
         };
         (k(0), k(1))
     }

@@ -14,7 +14,9 @@ fn norm(v: [f64; 2]) -> f64 {
 
 #[test]
 fn fast_forces_match_all_pairs_reference_in_every_geometry() {
-    for (kind, size, n) in [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)] {
+    for (kind, size, n) in
+        [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
+    {
         let cfg = config(kind, size, &[-5.0, 3.0]).resolve().unwrap();
         let domain = Domain::from_geometry(&cfg.geometry);
         let cells = random_cells(&domain, n, 11, 0.0, 2);

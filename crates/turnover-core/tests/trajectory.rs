@@ -10,7 +10,9 @@ use turnover_core::{checkpoint, Simulation};
 
 #[test]
 fn engine_steps_match_the_reference_step_with_lifecycle() {
-    for (kind, size, n) in [(GeometryKind::Periodic2d, 10.0, 110), (GeometryKind::Disk, 6.0, 90), (GeometryKind::Periodic1d, 50.0, 45)] {
+    for (kind, size, n) in
+        [(GeometryKind::Periodic2d, 10.0, 110), (GeometryKind::Disk, 6.0, 90), (GeometryKind::Periodic1d, 50.0, 45)]
+    {
         let mut cfg = config(kind, size, &[-2.0, 5.0]);
         cfg.model.death_rate = 0.0; // the reference draws no random numbers
         cfg.model.growth_rate = 20.0; // fast growth: divisions happen within the test
@@ -34,7 +36,8 @@ fn engine_steps_match_the_reference_step_with_lifecycle() {
         for i in 0..c.len() {
             assert!((c.separation[i] - reference.separation[i]).abs() < 1e-9);
             assert!((c.growth_progress[i] - reference.growth_progress[i]).abs() < 1e-9);
-            let da = (c.angle[i] - reference.angle[i] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI;
+            let da = (c.angle[i] - reference.angle[i] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
             assert!(da.abs() < 1e-7, "{kind:?}: angle of cell {i} differs by {da}");
         }
     }

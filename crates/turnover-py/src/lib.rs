@@ -10,9 +10,24 @@ use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 use turnover_core::{checkpoint, lifecycle, Cell, Config, Simulation};
 
-create_exception!(_core, ConfigError, PyValueError, "A configuration value is missing, unknown, of the wrong type or out of range.");
-create_exception!(_core, CheckpointError, PyValueError, "A checkpoint is truncated, corrupted, of another schema version or not a checkpoint.");
-create_exception!(_core, SimulationError, PyRuntimeError, "The simulation cannot continue; the message names the step and the cell.");
+create_exception!(
+    _core,
+    ConfigError,
+    PyValueError,
+    "A configuration value is missing, unknown, of the wrong type or out of range."
+);
+create_exception!(
+    _core,
+    CheckpointError,
+    PyValueError,
+    "A checkpoint is truncated, corrupted, of another schema version or not a checkpoint."
+);
+create_exception!(
+    _core,
+    SimulationError,
+    PyRuntimeError,
+    "The simulation cannot continue; the message names the step and the cell."
+);
 
 fn config_error(e: turnover_core::ConfigError) -> PyErr {
     ConfigError::new_err(e.to_string())
@@ -24,7 +39,8 @@ fn to_toml(obj: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
         return Ok(toml::Value::Boolean(obj.extract()?));
     }
     if obj.is_instance_of::<PyInt>() {
-        let v: i64 = obj.extract().map_err(|_| ConfigError::new_err(format!("{path}: integer {obj} is out of range")))?;
+        let v: i64 =
+            obj.extract().map_err(|_| ConfigError::new_err(format!("{path}: integer {obj} is out of range")))?;
         return Ok(toml::Value::Integer(v));
     }
     if obj.is_instance_of::<PyFloat>() {
@@ -148,11 +164,7 @@ struct Engine {
     sim: Simulation,
 }
 
-fn column<'py, T: numpy::Element + Copy>(
-    cells: &Bound<'py, PyDict>,
-    key: &str,
-    n: Option<usize>,
-) -> PyResult<Vec<T>> {
+fn column<'py, T: numpy::Element + Copy>(cells: &Bound<'py, PyDict>, key: &str, n: Option<usize>) -> PyResult<Vec<T>> {
     let obj = cells.get_item(key)?.ok_or_else(|| ConfigError::new_err(format!("cells: missing array `{key}`")))?;
     let arr: PyReadonlyArray1<T> = obj.extract().map_err(|_| {
         ConfigError::new_err(format!("cells.{key}: expected a 1-d array of {}", std::any::type_name::<T>()))
@@ -160,7 +172,10 @@ fn column<'py, T: numpy::Element + Copy>(
     let v = arr.as_array().to_vec();
     if let Some(n) = n {
         if v.len() != n {
-            return Err(ConfigError::new_err(format!("cells.{key}: has length {}, but `center` has {n} rows", v.len())));
+            return Err(ConfigError::new_err(format!(
+                "cells.{key}: has length {}, but `center` has {n} rows",
+                v.len()
+            )));
         }
     }
     Ok(v)
@@ -177,7 +192,8 @@ impl Engine {
     #[staticmethod]
     fn from_state(config: &Bound<'_, PyAny>, seed: u64, time: f64, cells: &Bound<'_, PyDict>) -> PyResult<Self> {
         let cfg = parse_config(config)?;
-        let center_obj = cells.get_item("center")?.ok_or_else(|| ConfigError::new_err("cells: missing array `center`"))?;
+        let center_obj =
+            cells.get_item("center")?.ok_or_else(|| ConfigError::new_err("cells: missing array `center`"))?;
         let center: PyReadonlyArray2<f64> =
             center_obj.extract().map_err(|_| ConfigError::new_err("cells.center: expected an (n, 2) float64 array"))?;
         let center = center.as_array();
@@ -299,19 +315,42 @@ impl Engine {
         let f = self.sim.forces();
         let n = f.backbone_force.len();
         let d = PyDict::new(py);
-        d.set_item("node_forces", Array3::from_shape_fn((n, 2, 2), |(i, k, a)| f.node_forces[i][k][a]).into_pyarray(py))?;
+        d.set_item(
+            "node_forces",
+            Array3::from_shape_fn((n, 2, 2), |(i, k, a)| f.node_forces[i][k][a]).into_pyarray(py),
+        )?;
         d.set_item("backbone_force", f.backbone_force.into_pyarray(py))?;
         Ok(d)
     }
 
-    fn observe<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let c = self.sim.counts();
+    fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let o = self.sim.observe();
         let d = PyDict::new(py);
         let as_i64 = |v: Vec<u64>| v.into_iter().map(|x| x as i64).collect::<Vec<_>>();
-        d.set_item("time", self.sim.time())?;
-        d.set_item("alive", as_i64(c.alive).into_pyarray(py))?;
-        d.set_item("dead", as_i64(c.dead).into_pyarray(py))?;
-        d.set_item("interacting", as_i64(c.interacting).into_pyarray(py))?;
+        let tensor = |t: [[f64; 2]; 2]| Array2::from_shape_fn((2, 2), |(p, q)| t[p][q]);
+        d.set_item("time", o.time)?;
+        d.set_item("step", self.sim.step_count())?;
+        d.set_item("alive", as_i64(o.alive).into_pyarray(py))?;
+        d.set_item("dead", as_i64(o.dead).into_pyarray(py))?;
+        d.set_item("interacting", as_i64(o.interacting).into_pyarray(py))?;
+        d.set_item("backbone_force_alive", o.backbone_force_alive.into_pyarray(py))?;
+        d.set_item("backbone_force_dead", o.backbone_force_dead.into_pyarray(py))?;
+        d.set_item("virial_contact", tensor(o.virial_contact).into_pyarray(py))?;
+        d.set_item("virial_backbone", tensor(o.virial_backbone).into_pyarray(py))?;
+        d.set_item("virial_wall", tensor(o.virial_wall).into_pyarray(py))?;
+        d.set_item("wall_force", o.wall_force)?;
+        if let Some(a) = o.annuli {
+            let n_a = a.virial.len();
+            let n_c = a.alive.len() / n_a.max(1);
+            let per_clone = |v: Vec<f64>| Array2::from_shape_vec((n_a, n_c), v).expect("n_a x n_clones");
+            d.set_item("annulus_edges", a.edges.into_pyarray(py))?;
+            d.set_item("annulus_alive", per_clone(a.alive).into_pyarray(py))?;
+            d.set_item("annulus_dead", per_clone(a.dead).into_pyarray(py))?;
+            d.set_item("annulus_virial", a.virial.into_pyarray(py))?;
+            d.set_item("annulus_backbone_force_alive", a.backbone_force_alive.into_pyarray(py))?;
+            d.set_item("annulus_nematic", a.nematic.into_pyarray(py))?;
+            d.set_item("annulus_weight", a.weight.into_pyarray(py))?;
+        }
         Ok(d)
     }
 }

@@ -9,14 +9,14 @@ use turnover_core::params::{CloneSpec, Config, Geometry, GeometryKind};
 use turnover_core::{Cell, Cells};
 
 pub fn config(kind: GeometryKind, size: f64, clones: &[f64]) -> Config {
-    let mut c = Config::default();
-    c.geometry = match kind {
+    let geometry = match kind {
         GeometryKind::Periodic1d => Geometry { kind, length: Some(size), size: None, radius: None },
         GeometryKind::Periodic2d => Geometry { kind, length: None, size: Some([size, size]), radius: None },
         GeometryKind::Disk => Geometry { kind, length: None, size: None, radius: Some(size) },
     };
-    c.clones = clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
-    c
+    let clones =
+        clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
+    Config { geometry, clones, ..Config::default() }
 }
 
 pub fn cell(id: u64, center: Vec2, angle: f64, separation: f64, g: f64) -> Cell {
@@ -151,7 +151,8 @@ pub fn reference_step(cfg: &Config, cells: &mut Cells, next_id: &mut u64, time: 
         let par = 0.5 * (ft[0] * e[0] + ft[1] * e[1]);
         let perp = if one_d { 0.0 } else { 0.5 * (ft[0] * en[0] + ft[1] * en[1]) };
         let c = cells.center[i];
-        cells.center[i] = domain.wrap([c[0] + dt * (par * e[0] + perp * en[0]), c[1] + dt * (par * e[1] + perp * en[1])]);
+        cells.center[i] =
+            domain.wrap([c[0] + dt * (par * e[0] + perp * en[0]), c[1] + dt * (par * e[1] + perp * en[1])]);
         let torque = 0.5 * b * (en[0] * df[0] + en[1] * df[1]);
         let mut new_phi = if one_d { phi } else { phi + dt * torque / (0.5 * b * b + 0.25) };
         let mut new_b = b + dt * 2.0 * (0.5 * (df[0] * e[0] + df[1] * e[1]) + fs[i]);
@@ -167,7 +168,8 @@ pub fn reference_step(cfg: &Config, cells: &mut Cells, next_id: &mut u64, time: 
         cells.angle[i] = new_phi;
         cells.separation[i] = new_b;
         if cells.alive[i] {
-            cells.growth_progress[i] += dt * m.growth_rate * growth_regulation(fs[i], m.stall_force, m.growth_steepness);
+            cells.growth_progress[i] +=
+                dt * m.growth_rate * growth_regulation(fs[i], m.stall_force, m.growth_steepness);
         }
     }
     let t_next = time + dt;
@@ -192,8 +194,9 @@ pub fn reference_step(cfg: &Config, cells: &mut Cells, next_id: &mut u64, time: 
             }
         }
     }
-    let keep: Vec<bool> =
-        (0..cells.len()).map(|i| cells.alive[i] || t_next - cells.death_time[i] < m.degradation_time - 0.5 * dt).collect();
+    let keep: Vec<bool> = (0..cells.len())
+        .map(|i| cells.alive[i] || t_next - cells.death_time[i] < m.degradation_time - 0.5 * dt)
+        .collect();
     cells.retain(&keep);
 }
 
