@@ -35,7 +35,7 @@ def parse_config_toml(text: str, source: str) -> dict[str, Any]:
 def config_to_toml(data: dict[str, Any]) -> str:
     """The resolved config as TOML text (inf and -inf written as TOML inf)."""
 
-def degradation_scale(e: float, g: float, threshold: float = 0.1) -> float:
+def degradation_scale(e: float, g: float) -> float:
     """S(E, g_deg), spec 6.2 (corrected formula); E may be +-inf."""
 
 def degradation_rate(e: float, degradation_time: float = 10.0, threshold: float = 0.1) -> float:
@@ -84,6 +84,9 @@ class Engine:
     def cell_count(self) -> int: ...
     @property
     def dt(self) -> float: ...
+    @property
+    def neighbor_builds(self) -> int:
+        """Neighbour-list builds so far (a performance diagnostic)."""
     def config(self) -> dict[str, Any]:
         """The resolved config of this simulation."""
 

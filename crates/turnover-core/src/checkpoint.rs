@@ -52,7 +52,7 @@ pub fn decode(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(err("is not a turnover checkpoint (wrong magic bytes)".into()));
     }
     if bytes.len() < 24 {
-        return Err(err(format!("is truncated ({} bytes, the header alone has 20)", bytes.len())));
+        return Err(err(format!("is truncated ({} bytes, header and digest need 24)", bytes.len())));
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
     if version != SCHEMA_VERSION {

@@ -100,7 +100,8 @@ pub struct ModelParams {
     pub hertz_stiffness: f64,
     /// h_int = K_int / K [INPARTS `inthardnessfactor` = 1].
     pub internal_hardness_factor: f64,
-    /// K_w, wall stiffness; defaults to K [PROPOSED].
+    /// K_w, wall stiffness; omitted = K, and it then follows K [PROPOSED].
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub wall_stiffness: Option<f64>,
     /// w(0) of the node weight w(g) = w0 + (1 - w0) g [PROPOSED, 0.5 from continuity; 1 = no softness].
     pub node_weight_at_birth: f64,
@@ -296,9 +297,6 @@ impl Config {
             o.regions.insert("wall".into(), vec![o.annulus_count - 1]);
             o.regions.insert("bulk".into(), vec![0]);
         }
-        if self.model.wall_stiffness.is_none() {
-            self.model.wall_stiffness = Some(self.model.hertz_stiffness);
-        }
         self.validate()?;
         Ok(self)
     }
@@ -343,7 +341,9 @@ impl Config {
         positive("model.node_radius", m.node_radius)?;
         positive("model.hertz_stiffness", m.hertz_stiffness)?;
         positive("model.internal_hardness_factor", m.internal_hardness_factor)?;
-        non_negative("model.wall_stiffness", m.wall_k())?;
+        if let Some(k_w) = m.wall_stiffness {
+            positive("model.wall_stiffness", k_w)?;
+        }
         in_range("model.node_weight_at_birth", m.node_weight_at_birth, 0.0, 1.0, "must lie in (0, 1]", true)?;
         positive("model.mobility_scale", m.mobility_scale)?;
         positive("model.mobility_parallel", m.mobility_parallel)?;

@@ -31,10 +31,14 @@ pub enum Purpose {
     DivisionAngle = 6,
     ContactDirection = 7,
     Relabel = 8,
+    /// Lifetimes of cells given to `from_cells`, keyed by the start time.
+    RestartLifetime = 9,
 }
 
-/// Two independent uniforms in [0, 1) for (seed, counter, purpose, id); id < 2^56.
+/// Two independent uniforms in [0, 1) for (seed, counter, purpose, id); only the low 56 bits
+/// of id are used (the top byte of the counter holds the purpose).
 pub fn uniform2(seed: u64, counter: u64, purpose: Purpose, id: u64) -> [f64; 2] {
+    let id = id & ((1 << 56) - 1);
     let ctr = [counter as u32, (counter >> 32) as u32, id as u32, ((id >> 32) as u32) << 8 | purpose as u32];
     let r = philox4x32(ctr, [seed as u32, (seed >> 32) as u32]);
     let to_unit = |hi: u32, lo: u32| ((((hi as u64) << 32) | lo as u64) >> 11) as f64 * (1.0 / (1u64 << 53) as f64);

@@ -76,8 +76,10 @@ impl Simulation {
                     format!("{} appears twice; ids must be unique", c.id),
                 ));
             }
-            c.growth_rate = sim.config.model.growth_rate;
-            c.scheduled_death = sim.lifetime_end(c.id, time);
+            // fresh draws, independent of those at the cells' births (which would make old
+            // cells outlive their expected remaining lifetime when the run's own seed is reused)
+            c.growth_rate = sim.newborn_growth_rate(c.id);
+            c.scheduled_death = sim.remaining_lifetime_end(c.id, time);
             sim.next_id = sim.next_id.max(c.id + 1);
             sim.cells.push(c);
         }
@@ -303,6 +305,10 @@ impl Simulation {
         );
         self.check_displacements()?;
         let changed = if self.config.model.lifecycle { self.lifecycle() } else { false };
+        if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && self.time_at(self.step + 1) >= 0.0
+        {
+            self.relabel_all();
+        }
         self.step += 1;
         self.refresh_geometry();
         if changed {
@@ -382,9 +388,6 @@ impl Simulation {
             self.cells.retain(&keep);
             changed = true;
         }
-        if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && t_next >= 0.0 {
-            self.relabel_all();
-        }
         changed
     }
 
@@ -452,6 +455,16 @@ impl Simulation {
         }
         let u = rng::uniform(self.seed, 0, Purpose::Lifetime, id);
         birth - (1.0 - u).ln() / k
+    }
+
+    /// Death time of a cell alive at `t` whose birth is unknown (death is memoryless).
+    fn remaining_lifetime_end(&self, id: u64, t: f64) -> f64 {
+        let k = self.config.model.death_rate;
+        if k == 0.0 {
+            return f64::INFINITY;
+        }
+        let u = rng::uniform(self.seed, t.to_bits(), Purpose::RestartLifetime, id);
+        t - (1.0 - u).ln() / k
     }
 
     /// Random sequential addition of non-overlapping cells with random angle and g, b = 2R g.

@@ -23,7 +23,8 @@ fn defaults_fill_in_and_round_trip_exactly() {
     assert_eq!(c.geometry.radius, Some(25.0));
     assert_eq!(c.model.growth_rate, 0.2);
     assert_eq!(c.model.stall_force, 3.16);
-    assert_eq!(c.model.wall_stiffness, Some(100.0));
+    assert_eq!(c.model.wall_stiffness, None, "omitted: follows K");
+    assert_eq!(c.model.wall_k(), 100.0);
     assert_eq!(c.clones[0].degradation_factor, f64::INFINITY);
     assert_eq!(c.clones[1].degradation_factor, f64::NEG_INFINITY);
     let again = Config::from_toml(&c.to_toml(), "again").unwrap();

@@ -178,3 +178,29 @@ fn one_dimensional_runs_stay_on_the_line() {
     assert!(c.center.iter().all(|x| x[1] == 0.0));
     assert!(c.angle.iter().all(|&a| a == 0.0 || a == std::f64::consts::PI));
 }
+
+/// Constant death rate after a restart from a state, with the run's own seed: the surviving
+/// fraction over 9 time units is e^{-9 k} (memoryless), not biased by the cells' birth draws.
+#[test]
+fn restart_from_state_keeps_the_death_rate() {
+    let mut cfg = config(GeometryKind::Periodic1d, 1000.0, &[0.0]);
+    cfg.model.growth_rate = 0.0;
+    cfg.model.death_rate = 0.05;
+    cfg.run.equilibration_time = 0.0;
+    cfg.init.density = 0.5;
+    let mut sim = Simulation::new(cfg.clone(), 7).unwrap();
+    sim.advance(20_000).unwrap();
+    let c = sim.cells();
+    let alive_ids: Vec<u64> = (0..c.len()).filter(|&i| c.alive[i]).map(|i| c.id[i]).collect();
+    let cells: Vec<_> = (0..c.len()).map(|i| c.get(i)).collect();
+    let mut restarted = Simulation::from_cells(cfg, 7, sim.time(), cells).unwrap();
+    restarted.advance(9_000).unwrap();
+    let r = restarted.cells();
+    let survivors =
+        alive_ids.iter().filter(|id| r.id.iter().position(|x| x == *id).is_some_and(|i| r.alive[i])).count();
+    let n = alive_ids.len() as f64;
+    let p = (-9.0f64 * 0.05).exp();
+    let sigma = (n * p * (1.0 - p)).sqrt();
+    assert!(n > 150.0);
+    assert!((survivors as f64 - n * p).abs() < 4.0 * sigma, "{survivors} of {n} survived, expected {}", n * p);
+}

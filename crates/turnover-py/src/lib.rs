@@ -111,9 +111,6 @@ fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
     let mut v = Config::default().to_value();
     if let toml::Value::Table(t) = &mut v {
         t.remove("clones");
-        if let Some(toml::Value::Table(m)) = t.get_mut("model") {
-            m.insert("wall_stiffness".into(), toml::Value::Float(Config::default().model.wall_k()));
-        }
     }
     from_toml(py, &v)
 }

@@ -1,0 +1,193 @@
+"""The configuration of one simulation: a validated, immutable view of the Rust config.
+
+Defaults and validation live in one place, the Rust parameters (crates/turnover-core,
+`params.rs`); this module only carries the resolved nested dict that the binding returns, so no
+default or rule is restated here. The structure is the same in TOML and as keyword arguments::
+
+    dt = 0.001                   # Config(dt=1e-3,
+    threads = 1                  #        threads=1,
+    [geometry]                   #        geometry={"kind": "periodic-2d", "size": [50.0, 50.0]},
+    kind = "periodic-2d"         #        clones=[{"name": "H", "degradation_factor": 2.0}],
+    size = [50.0, 50.0]          #        model={"growth_rate": 0.1},
+    [[clones]]                   #        run={"seed": 1, "final_time": 5000.0})
+    name = "H"
+    degradation_factor = 2.0
+    [model]
+    growth_rate = 0.1
+    [run]
+    seed = 1
+    final_time = 5000.0
+
+Omitted values take the defaults of `turnover._core.default_config()`.
+"""
+
+from __future__ import annotations
+
+import copy
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+from turnover import _core
+from turnover._core import ConfigError
+
+
+class Config:
+    """A resolved, validated configuration (immutable).
+
+    Top-level sections are attributes: ``cfg.dt``, ``cfg.threads``, ``cfg.geometry``,
+    ``cfg.clones``, ``cfg.model["growth_rate"]``, ``cfg.run["seed"]``, ... Each returns a copy,
+    so changing it does not change the config; use `replace` or `with_values` for a changed one.
+
+    Raises `ConfigError` naming the field, the value and what is allowed for a bad value, an
+    unknown key or a missing clone list.
+    """
+
+    __slots__ = ("_data",)
+    _data: dict[str, Any]
+
+    def __init__(self, **fields: Any) -> None:
+        object.__setattr__(self, "_data", _core.resolve_config(fields))
+
+    @classmethod
+    def _from_resolved(cls, data: dict[str, Any]) -> Config:
+        """Wrap a dict the binding has already resolved (no second validation)."""
+        cfg = cls.__new__(cls)
+        object.__setattr__(cfg, "_data", data)
+        return cfg
+
+    @classmethod
+    def from_toml(cls, path: str | os.PathLike[str]) -> Config:
+        """Read and validate a TOML file; errors name the file and the field."""
+        path = Path(path)
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            raise ConfigError(f"{path}: config file not found") from None
+        except (OSError, UnicodeDecodeError) as e:
+            raise ConfigError(f"{path}: cannot read config file ({e})") from None
+        return cls.from_toml_text(text, source=str(path))
+
+    @classmethod
+    def from_toml_text(cls, text: str, source: str = "<string>") -> Config:
+        """Parse and validate TOML text; `source` names it in error messages."""
+        return cls._from_resolved(_core.parse_config_toml(text, source))
+
+    def to_toml(self) -> str:
+        """The resolved config as TOML (every value explicit; inf written as TOML inf)."""
+        return _core.config_to_toml(self._data)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The resolved config as a nested dict (a deep copy)."""
+        return copy.deepcopy(self._data)
+
+    def replace(self, **top_level: Any) -> Config:
+        """A new validated Config with whole top-level entries replaced.
+
+        A replaced section is taken as given and its omitted keys take their defaults, e.g.
+        ``cfg.replace(threads=2, geometry={"kind": "disk", "radius": 10.0})``. To change single
+        values inside a section use `with_values`.
+        """
+        data = self.to_dict()
+        data.update(copy.deepcopy(top_level))
+        return Config(**data)
+
+    def with_values(self, values: Mapping[str, Any]) -> Config:
+        """A new validated Config with values set by dotted path.
+
+        ``cfg.with_values({"model.growth_rate": 0.2, "geometry.size": [20.0, 20.0],
+        "clones.0.degradation_factor": 5.0})``; an integer segment indexes a list.
+        """
+        data = self.to_dict()
+        for dotted, value in values.items():
+            _set_path(data, dotted, copy.deepcopy(value))
+        return Config(**data)
+
+    def __getattr__(self, name: str) -> Any:
+        # Only called for names that are not slots or methods: the config's top-level entries.
+        if name.startswith("__") or name == "_data":
+            raise AttributeError(name)
+        try:
+            return copy.deepcopy(self._data[name])
+        except KeyError:
+            raise AttributeError(
+                f"Config has no entry {name!r}; entries: {', '.join(self._data)}"
+            ) from None
+
+    def __dir__(self) -> list[str]:
+        return sorted(set(super().__dir__()) | set(self._data))
+
+    def __setattr__(self, name: str, value: Any) -> None:
+        raise AttributeError("Config is immutable; use replace() or with_values()")
+
+    def __delattr__(self, name: str) -> None:
+        raise AttributeError("Config is immutable")
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Config):
+            return NotImplemented
+        return self._data == other._data
+
+    def __hash__(self) -> int:
+        return hash(self.to_toml())
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return (_config_from_dict, (self._data,))
+
+    def __repr__(self) -> str:
+        """The geometry and clones in full, and of the other entries only what differs from
+        the defaults."""
+        defaults = _core.resolve_config({"clones": self._data["clones"]})
+        parts = []
+        for key, value in self._data.items():
+            if key in ("geometry", "clones"):
+                parts.append(f"{key}={value!r}")
+            elif isinstance(value, dict):
+                changed = {
+                    k: v for k, v in value.items() if defaults.get(key, {}).get(k, _MISSING) != v
+                }
+                if changed:
+                    parts.append(f"{key}={changed!r}")
+            elif defaults.get(key, _MISSING) != value:
+                parts.append(f"{key}={value!r}")
+        return f"Config({', '.join(parts)})"
+
+
+_MISSING = object()
+
+
+def _config_from_dict(data: dict[str, Any]) -> Config:
+    """Unpickling: validate again, so a pickle from another code version is checked."""
+    return Config(**data)
+
+
+def _set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
+    """Set ``data[a][b]... = value`` for the path "a.b..."; missing tables are created."""
+    keys = dotted.split(".")
+    if not all(keys):
+        raise ConfigError(f"{dotted!r}: not a dotted path such as 'model.growth_rate'")
+    node: Any = data
+    for depth, key in enumerate(keys):
+        last = depth == len(keys) - 1
+        where = ".".join(keys[: depth + 1])
+        if isinstance(node, list):
+            try:
+                index = int(key)
+                node[index]  # bounds check
+            except (ValueError, IndexError):
+                raise ConfigError(
+                    f"{where}: no list entry {key!r} (the list has {len(node)} entries)"
+                ) from None
+            if last:
+                node[index] = value
+            else:
+                node = node[index]
+        elif isinstance(node, dict):
+            if last:
+                node[key] = value
+            else:
+                node = node.setdefault(key, {})
+        else:
+            parent = ".".join(keys[:depth])
+            raise ConfigError(f"{dotted}: {parent} is a value, not a table or list")

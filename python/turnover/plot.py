@@ -1,0 +1,271 @@
+"""Figures from saved or current data; plotting never runs a simulation.
+
+`snapshot` draws the cells of one `State`; `clone_fractions` the composition over time. Both
+write a PNG and return its path. They use matplotlib's object API (no pyplot), so they change
+no global matplotlib state and work without a display.
+"""
+
+from __future__ import annotations
+
+import io
+import math
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+from matplotlib.collections import EllipseCollection
+from matplotlib.colors import to_rgb
+from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from matplotlib.patches import Circle, Patch, Rectangle
+
+from turnover._atomic import atomic_write
+from turnover.config import Config
+from turnover.state import State
+
+_PALETTE = (
+    "#1f77b4",
+    "#d62728",
+    "#2ca02c",
+    "#ff7f0e",
+    "#9467bd",
+    "#8c564b",
+    "#e377c2",
+    "#17becf",
+    "#bcbd22",
+    "#7f7f7f",
+)
+_DEAD_TINT = np.array([0.82, 0.82, 0.82])
+#: 1D rings longer than this are drawn as several stacked rows (in node diameters).
+_RING_ROW_LENGTH = 100.0
+
+
+def clone_color(index: int) -> tuple[float, float, float]:
+    """The colour of clone `index`, the same in every figure."""
+    return to_rgb(_PALETTE[index % len(_PALETTE)])
+
+
+def _dead_color(index: int) -> npt.NDArray[np.float64]:
+    """Dead cells: the clone's colour mixed with light grey."""
+    return 0.35 * np.array(clone_color(index)) + 0.65 * _DEAD_TINT
+
+
+def _clone_label(clone: dict[str, object]) -> str:
+    e = float(clone["degradation_factor"])  # type: ignore[arg-type]
+    e_text = "∞" if e == math.inf else "-∞" if e == -math.inf else f"{e:g}"
+    return f"{clone['name']} (E = {e_text})"
+
+
+def snapshot(
+    state: State,
+    config: Config,
+    path: str | os.PathLike[str],
+    *,
+    title: str | None = None,
+    dpi: int = 150,
+) -> Path:
+    """Draw every cell as its two disks of radius R (``model.node_radius``) at the nodes.
+
+    Colour = clone (legend: name and E); dead cells are drawn lighter, mixed with grey.
+    Periodic box: node positions wrapped into [0, Lx) x [0, Ly), disks that cross an edge
+    drawn on both sides, and the box outlined. Disk: the wall circle of radius R_c. 1D ring:
+    a strip of the ring's length, split into stacked rows of 100 for long rings. Lengths in
+    node diameters. Returns `path`.
+    """
+    radius = float(config.model["node_radius"])
+    geometry = config.geometry
+    clones = config.clones
+    n = len(state)
+    clone = state.clone
+    if n and (clone.min() < 0 or clone.max() >= len(clones)):
+        raise ValueError(
+            f"state has clone indices up to {clone.max()}, the config has {len(clones)} clones"
+        )
+    xy = state.nodes.reshape(2 * n, 2)
+    node_clone = np.repeat(clone, 2)
+    node_alive = np.repeat(state.alive, 2)
+
+    kind = geometry["kind"]
+    if kind == "periodic-2d":
+        size = np.asarray(geometry["size"], dtype=np.float64)
+        xy, index = _periodic_images(np.mod(xy, size), size, radius)
+        node_clone, node_alive = node_clone[index], node_alive[index]
+        aspect = size[1] / size[0]
+        fig = Figure(figsize=(7.5, 0.5 + 6.5 * aspect))
+    elif kind == "disk":
+        fig = Figure(figsize=(7.5, 7.0))
+    elif kind == "periodic-1d":
+        length = float(geometry["length"])
+        rows = max(1, math.ceil(length / _RING_ROW_LENGTH - 1e-9))
+        row_length = length / rows
+        row_gap = 4.0 * radius
+        x = np.mod(xy[:, 0], length)
+        row = np.minimum((x // row_length).astype(np.int64), rows - 1)
+        xy = np.stack([x - row * row_length, -row * row_gap], axis=1)
+        fig = Figure(figsize=(12.0, 2.0 + 12.0 * rows * row_gap / row_length))
+    else:
+        raise ValueError(f"unknown geometry kind {kind!r}")
+
+    ax = fig.add_subplot()
+    ax.set_aspect("equal")
+    faces = np.empty((xy.shape[0], 3))
+    for k in range(len(clones)):
+        own = node_clone == k
+        faces[own & node_alive] = clone_color(k)
+        faces[own & ~node_alive] = _dead_color(k)
+    edges = 0.6 * faces
+    # Dead cells first, so that alive cells are drawn on top of them.
+    order = np.argsort(node_alive, kind="stable")
+    diameters = np.full(xy.shape[0], 2.0 * radius)
+    ax.add_collection(
+        EllipseCollection(
+            diameters,
+            diameters,
+            np.zeros(xy.shape[0]),
+            units="xy",
+            offsets=xy[order],
+            offset_transform=ax.transData,
+            facecolors=faces[order],
+            edgecolors=edges[order],
+            linewidths=0.3,
+        )
+    )
+
+    if kind == "periodic-2d":
+        ax.add_patch(Rectangle((0, 0), size[0], size[1], fill=False, lw=1.0, ec="0.2"))
+        ax.set_xlim(0, size[0])
+        ax.set_ylim(0, size[1])
+        ax.set_xlabel("x (node diameters)")
+        ax.set_ylabel("y (node diameters)")
+        where = f"periodic box {size[0]:g} x {size[1]:g}"
+    elif kind == "disk":
+        wall = float(geometry["radius"])
+        ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
+        ax.set_xlim(-wall - radius, wall + radius)
+        ax.set_ylim(-wall - radius, wall + radius)
+        ax.set_xlabel("x (node diameters)")
+        ax.set_ylabel("y (node diameters)")
+        where = f"disk of radius {wall:g}"
+    else:
+        for r in range(rows):
+            ax.add_patch(
+                Rectangle(
+                    (0, -r * row_gap - radius),
+                    row_length,
+                    2 * radius,
+                    fc="0.95",
+                    ec="0.6",
+                    lw=0.5,
+                    zorder=0,
+                )
+            )
+        ax.set_xlim(-radius, row_length + radius)
+        ax.set_ylim(-(rows - 1) * row_gap - 2 * radius, 2 * radius)
+        ax.set_yticks([-r * row_gap for r in range(rows)])
+        ax.set_yticklabels([f"{r * row_length:g}" for r in range(rows)])
+        ax.set_xlabel("position along the ring, from the row's start (node diameters)")
+        ax.set_ylabel("row start")
+        where = f"ring of length {length:g}"
+
+    alive = int(np.count_nonzero(state.alive))
+    ax.set_title(
+        title or f"t = {state.time:.1f}: {alive} alive, {n - alive} dead cells ({where})",
+        fontsize=10,
+    )
+    handles = [
+        Line2D(
+            [], [], marker="o", ls="", mfc=clone_color(k), mec="0.3", ms=8, label=_clone_label(c)
+        )
+        for k, c in enumerate(clones)
+    ]
+    handles.append(Patch(fc=0.35 * 0.5 + 0.65 * _DEAD_TINT, ec="0.5", label="dead (lighter shade)"))
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    return _save(fig, path, dpi)
+
+
+def _periodic_images(
+    xy: npt.NDArray[np.float64], size: npt.NDArray[np.float64], radius: float
+) -> tuple[npt.NDArray[np.float64], npt.NDArray[np.int64]]:
+    """Wrapped positions plus the images of nodes within R of an edge (one per edge and
+    corner crossed), so that a disk cut by the box edge shows on both sides.
+
+    Returns the positions and, for each, the index of the node it images."""
+    points = [xy]
+    index = [np.arange(xy.shape[0])]
+    for sx in (-1, 0, 1):
+        for sy in (-1, 0, 1):
+            if sx == 0 and sy == 0:
+                continue
+            near = np.ones(xy.shape[0], dtype=bool)
+            for axis, s in ((0, sx), (1, sy)):
+                if s == 1:  # near the low edge: its image lies past the high edge
+                    near &= xy[:, axis] < radius
+                elif s == -1:
+                    near &= xy[:, axis] > size[axis] - radius
+            shift = np.array([sx, sy]) * size
+            points.append(xy[near] + shift)
+            index.append(np.flatnonzero(near))
+    return np.concatenate(points), np.concatenate(index)
+
+
+def clone_fractions(
+    times: Sequence[float] | npt.ArrayLike,
+    counts: npt.ArrayLike,
+    clone_names: Sequence[str],
+    path: str | os.PathLike[str],
+    *,
+    death_rate: float | None = None,
+    dpi: int = 150,
+) -> Path:
+    """Plot each clone's fraction N_clone / N_total over time (spec section 9, fitness).
+
+    `counts` is (n_times, n_clones): cells of each clone present (alive plus dead, until
+    removal). Shades the equilibration t < 0 (labels not inherited) and marks 0.5. With
+    `death_rate` (k_death) a top axis shows generations t k_death / ln 2. Returns `path`.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    counts = np.asarray(counts, dtype=np.float64)
+    if times.ndim != 1 or counts.shape != (times.shape[0], len(clone_names)):
+        raise ValueError(
+            f"counts has shape {counts.shape}; expected (n_times, n_clones) ="
+            f" ({times.shape[0] if times.ndim == 1 else '?'}, {len(clone_names)})"
+        )
+    total = counts.sum(axis=1, keepdims=True)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fraction = np.where(total > 0, counts / total, np.nan)
+
+    fig = Figure(figsize=(8.0, 4.5))
+    ax = fig.add_subplot()
+    if times.size and times.min() < 0:
+        ax.axvspan(
+            times.min(),
+            min(0.0, times.max()),
+            fc="0.9",
+            ec="none",
+            label="equilibration (labels not inherited)",
+        )
+    for k, name in enumerate(clone_names):
+        ax.plot(times, fraction[:, k], color=clone_color(k), lw=1.5, label=name)
+    ax.axhline(0.5, ls="--", lw=1.0, color="0.4", label="1/2")
+    if times.size:
+        ax.set_xlim(times.min(), times.max())
+    ax.set_ylim(0.0, 1.0)
+    ax.set_xlabel("time t (time units)")
+    ax.set_ylabel("fraction N_clone / N_total (alive + dead)")
+    if death_rate is not None and death_rate > 0:
+        per_generation = math.log(2.0) / death_rate
+        top = ax.secondary_xaxis(
+            "top", functions=(lambda t: t / per_generation, lambda g: g * per_generation)
+        )
+        top.set_xlabel("generations t k_death / ln 2")
+    ax.legend(loc="best", fontsize=9)
+    ax.grid(alpha=0.3)
+    return _save(fig, path, dpi)
+
+
+def _save(fig: Figure, path: str | os.PathLike[str], dpi: int) -> Path:
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
+    return atomic_write(path, buffer.getvalue())

@@ -1,0 +1,72 @@
+"""Little's law in a homeostatic run (spec Q3): the lifecycle end to end.
+
+In a homogeneous steady state every dead cell stays "interacting" (S >= 0.1) for 1/k_deg(E) on
+average, so <N_alive> / <N_alive + N_dead(S >= 0.1)> = 1/(1 + k_death/k_deg(E)), whatever the
+mechanics. The error bar comes from block averages (blocks of 50 time units, much longer than
+the correlation time of the counts, about 1/k_deg + 1/k_death).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from turnover import Config, Simulation, degradation_rate
+
+
+def homeostasis(e: float, length: float, samples: int, seed: int) -> dict[str, np.ndarray]:
+    """A 1D ring with one clone: equilibrate for 200, then observe every time unit."""
+    cfg = Config(
+        geometry={"kind": "periodic-1d", "length": length},
+        clones=[{"name": "only", "degradation_factor": e}],
+        dt=1e-3,
+        run={"equilibration_time": 200.0, "final_time": float(samples)},
+    )
+    sim = Simulation(cfg, seed=seed)
+    sim.run(until=0.0)
+    alive, interacting = np.empty(samples), np.empty(samples)
+    for k in range(samples):
+        sim.run(until=float(k + 1))
+        counts = sim.observe()
+        alive[k] = counts["alive"].sum()
+        interacting[k] = counts["interacting"].sum()
+    return {"alive": alive, "interacting": interacting}
+
+
+def active_fraction(counts: dict[str, np.ndarray], block: int) -> tuple[float, float]:
+    """<alive>/<interacting> and its standard error from blocks of `block` samples."""
+    n = counts["alive"].size // block * block
+    a = counts["alive"][:n].reshape(-1, block).mean(axis=1)
+    i = counts["interacting"][:n].reshape(-1, block).mean(axis=1)
+    ratio = a.sum() / i.sum()
+    per_block = a / i
+    return ratio, per_block.std(ddof=1) / np.sqrt(per_block.size)
+
+
+def assert_littles_law(e: float, length: float, samples: int, seed: int) -> None:
+    counts = homeostasis(e, length, samples, seed)
+    ratio, error = active_fraction(counts, block=50)
+    theory = 1.0 / (1.0 + 0.01 / degradation_rate(e))
+    assert (counts["interacting"] > counts["alive"]).mean() > 0.5, "hardly any dead cells"
+    assert error < 0.01, f"error bar {error:.4f} too wide for a meaningful test"
+    assert abs(ratio - theory) < 3 * error, (
+        f"E = {e}: alive/(alive + interacting dead) = {ratio:.5f} +- {error:.5f}, "
+        f"theory 1/(1 + k_death/k_deg) = {theory:.5f}"
+    )
+    # the homeostatic population of the 1D prototype is ~0.72 alive cells per unit length
+    # (spec 12.3, [PROTOTYPE]); a broad check that the run is homeostatic, not the target
+    density = counts["alive"].mean() / length
+    assert 0.6 < density < 0.85, f"alive per length {density:.3f}"
+
+
+def test_littles_law_e0():
+    """E = 0: theory 1/(1 + 0.01/0.11111) = 0.91743 (spec section 11)."""
+    assert 1.0 / (1.0 + 0.01 / degradation_rate(0.0)) == pytest.approx(0.91743, abs=5e-6)
+    assert_littles_law(0.0, length=100.0, samples=1500, seed=1)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("e", "theory"), [(-20.0, 0.90953), (20.0, 0.98862)])
+def test_littles_law_slow(e, theory):
+    assert 1.0 / (1.0 + 0.01 / degradation_rate(e)) == pytest.approx(theory, abs=5e-6)
+    assert_littles_law(e, length=400.0, samples=3000, seed=2)
