@@ -10,6 +10,6 @@ step() { echo; echo "== $*"; "$@"; }
 step cargo fmt --all --check
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --release
-step .venv/bin/ruff check python tests
-step .venv/bin/ruff format --check python tests
+step .venv/bin/ruff check python tests benchmarks
+step .venv/bin/ruff format --check python tests benchmarks
 step .venv/bin/pytest

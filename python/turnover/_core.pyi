@@ -94,6 +94,9 @@ class Engine:
         """Keys: time (float), id, clone, parent (int64, n), center (n,2), angle, separation,
         growth_progress, death_time (n,), alive (bool n), nodes (n,2,2): [cell, P/N, xy]."""
 
+    def degradation_scales(self) -> np.ndarray:
+        """S of every cell at the current time (1 while alive), in the order of `state()`."""
+
     def forces(self) -> dict[str, np.ndarray]:
         """Forces of the current state without stepping: node_forces (n,2,2) external
         (contact + wall) force per node, backbone_force (n,) F_int (positive = compressed)."""

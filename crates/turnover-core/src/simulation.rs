@@ -212,6 +212,12 @@ impl Simulation {
         })
     }
 
+    /// S_i of every cell at the current time (1 while alive).
+    pub fn degradation_scales(&self) -> Vec<f64> {
+        let t = self.time();
+        (0..self.cells.len()).map(|i| self.scale_of(i, t)).collect()
+    }
+
     /// S_i at time t (1 while alive).
     fn scale_of(&self, i: usize, t: f64) -> f64 {
         if self.cells.alive[i] {

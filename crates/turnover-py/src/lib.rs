@@ -308,6 +308,11 @@ impl Engine {
         Ok(d)
     }
 
+    /// S of every cell at the current time (1 while alive), in the order of `state()`.
+    fn degradation_scales<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        self.sim.degradation_scales().into_pyarray(py)
+    }
+
     fn forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let f = self.sim.forces();
         let n = f.backbone_force.len();
