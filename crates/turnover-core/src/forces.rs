@@ -16,6 +16,8 @@ const CHUNK: usize = 512;
 pub struct ContactFactors {
     pub weight: Vec<f64>,
     pub scale: Vec<f64>,
+    /// w_i S_i: W_ij = product_i product_j under the product rule, and the wall's factor.
+    pub product: Vec<f64>,
 }
 
 impl ContactFactors {
@@ -32,7 +34,7 @@ impl ContactFactors {
     /// w_i S_i: the factor of a cell's wall force.
     #[inline]
     pub fn wall_weight(&self, i: usize) -> f64 {
-        self.weight[i] * self.scale[i]
+        self.product[i]
     }
 }
 
@@ -91,8 +93,7 @@ pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborLis
     let k_wall = p.wall_k();
     let one_d = ctx.domain.is_1d();
     let product = p.dead_contact_rule == DeadContactRule::Product;
-    // w_i S_i per cell: W_ij = a_i a_j under the product rule
-    let a: Vec<f64> = (0..ctx.factors.weight.len()).map(|i| ctx.factors.wall_weight(i)).collect();
+    let a = &ctx.factors.product;
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, forces)| {
         for (offset, f_out) in forces.iter_mut().enumerate() {
             let node = chunk * CHUNK + offset;

@@ -10,6 +10,8 @@ use crate::error::{ConfigError, SimulationError};
 use crate::forces::{self, ContactContext, ContactFactors};
 use crate::integrate::{self, Mobility, StepInput};
 use crate::lifecycle::{degradation_scale, growth_regulation, node_weight};
+use rayon::prelude::*;
+
 use crate::neighbors::NeighborList;
 use crate::observe::{self, Observation, ObserveInput};
 use crate::params::{Config, InitProtocol};
@@ -24,6 +26,9 @@ pub struct ForceReport {
     /// F_int = f_s per cell, positive under compression.
     pub backbone_force: Vec<f64>,
 }
+
+/// Cells per parallel task (fixed, so that results never depend on thread count).
+const CHUNK: usize = 512;
 
 /// One realisation of the model.
 pub struct Simulation {
@@ -57,7 +62,6 @@ impl Simulation {
         let mut sim = Self::empty(config, seed, 0.0)?;
         sim.origin = -sim.config.run.equilibration_time;
         sim.fill()?;
-        sim.refresh_geometry();
         Ok(sim)
     }
 
@@ -83,7 +87,6 @@ impl Simulation {
             sim.next_id = sim.next_id.max(c.id + 1);
             sim.cells.push(c);
         }
-        sim.refresh_geometry();
         Ok(sim)
     }
 
@@ -100,16 +103,12 @@ impl Simulation {
         sim.step = step;
         sim.next_id = next_id;
         sim.cells = cells;
-        sim.refresh_geometry();
         Ok(sim)
     }
 
     fn empty(config: Config, seed: u64, origin: f64) -> Result<Self, ConfigError> {
         let config = config.resolve()?;
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(config.threads)
-            .build()
-            .map_err(|e| ConfigError::new("threads", format!("cannot start {} threads: {e}", config.threads)))?;
+        let pool = build_pool(config.threads)?;
         let contact = 2.0 * config.model.node_radius;
         Ok(Simulation {
             domain: Domain::from_geometry(&config.geometry),
@@ -131,6 +130,13 @@ impl Simulation {
             pool: Arc::new(pool),
             config,
         })
+    }
+
+    /// Change the worker-thread count (results do not depend on it).
+    pub fn set_threads(&mut self, threads: usize) -> Result<(), ConfigError> {
+        self.config.threads = threads;
+        self.pool = Arc::new(build_pool(threads)?);
+        Ok(())
     }
 
     pub fn config(&self) -> &Config {
@@ -215,78 +221,60 @@ impl Simulation {
     /// S_i of every cell at the current time (1 while alive).
     pub fn degradation_scales(&self) -> Vec<f64> {
         let t = self.time();
-        (0..self.cells.len()).map(|i| self.scale_of(i, t)).collect()
+        (0..self.cells.len()).map(|i| scale_at(&self.config, &self.cells, i, t)).collect()
     }
 
-    /// S_i at time t (1 while alive).
-    fn scale_of(&self, i: usize, t: f64) -> f64 {
-        if self.cells.alive[i] {
-            return 1.0;
-        }
-        let e = self.degradation_factor_of(i, t);
-        degradation_scale(e, (t - self.cells.death_time[i]) / self.config.model.degradation_time)
-    }
-
-    /// E of cell i at time t; under protocol "relabel" all cells share one E during t < 0.
-    fn degradation_factor_of(&self, i: usize, t: f64) -> f64 {
-        if self.config.init.protocol == InitProtocol::Relabel && t < 0.0 {
-            self.config.init.equilibration_degradation_factor
-        } else {
-            self.config.clones[self.cells.clone[i] as usize].degradation_factor
-        }
-    }
-
-    /// e_i and node positions from (c, phi, b).
-    fn refresh_geometry(&mut self) {
-        let one_d = self.domain.is_1d();
-        let n = self.cells.len();
-        let w = &mut self.work;
-        w.axis.resize(n, [0.0, 0.0]);
-        w.nodes.resize(2 * n, [0.0, 0.0]);
-        for i in 0..n {
-            let e = Cells::axis(self.cells.angle[i], one_d);
-            let (c, h) = (self.cells.center[i], 0.5 * self.cells.separation[i]);
-            w.axis[i] = e;
-            w.nodes[2 * i] = [c[0] + h * e[0], c[1] + h * e[1]];
-            w.nodes[2 * i + 1] = [c[0] - h * e[0], c[1] - h * e[1]];
-        }
-    }
-
-    /// Contact, wall and backbone forces of the current state into the work buffers.
+    /// Forces of the current state into the work buffers: per cell (parallel) e_i, the node
+    /// positions, w(g_i), S_i and f_s,i; then the neighbour list and the node forces.
     fn compute_forces(&mut self) {
         let t = self.time();
         let n = self.cells.len();
-        let m = &self.config.model;
-        let mut factors = std::mem::take(&mut self.work.factors);
-        factors.weight.clear();
-        factors.scale.clear();
-        for i in 0..n {
-            factors.weight.push(node_weight(self.cells.growth_progress[i], m.node_weight_at_birth));
-            factors.scale.push(self.scale_of(i, t));
-        }
-        let w = &mut self.work;
-        w.neighbors.ensure(&w.nodes, &self.domain);
+        let one_d = self.domain.is_1d();
+        let (cfg, cells, w) = (&self.config, &self.cells, &mut self.work);
+        let m = &cfg.model;
+        let k_int = m.internal_hardness_factor * m.hertz_stiffness;
+        w.axis.resize(n, [0.0, 0.0]);
+        w.nodes.resize(2 * n, [0.0, 0.0]);
         w.node_force.resize(2 * n, [0.0, 0.0]);
+        w.backbone.resize(n, 0.0);
+        let f = &mut w.factors;
+        f.weight.resize(n, 0.0);
+        f.scale.resize(n, 0.0);
+        f.product.resize(n, 0.0);
+        w.axis
+            .par_chunks_mut(CHUNK)
+            .zip(w.nodes.par_chunks_mut(2 * CHUNK))
+            .zip(f.weight.par_chunks_mut(CHUNK))
+            .zip(f.scale.par_chunks_mut(CHUNK))
+            .zip(f.product.par_chunks_mut(CHUNK))
+            .zip(w.backbone.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(chunk, (((((axis, nodes), weight), scale), product), backbone))| {
+                for k in 0..axis.len() {
+                    let i = chunk * CHUNK + k;
+                    let e = Cells::axis(cells.angle[i], one_d);
+                    let (c, h) = (cells.center[i], 0.5 * cells.separation[i]);
+                    axis[k] = e;
+                    nodes[2 * k] = [c[0] + h * e[0], c[1] + h * e[1]];
+                    nodes[2 * k + 1] = [c[0] - h * e[0], c[1] - h * e[1]];
+                    weight[k] = node_weight(cells.growth_progress[i], m.node_weight_at_birth);
+                    scale[k] = scale_at(cfg, cells, i, t);
+                    product[k] = weight[k] * scale[k];
+                    let rest = 2.0 * m.node_radius * cells.growth_progress[i];
+                    let f_s = forces::backbone_force(k_int, rest, cells.separation[i], m.backbone_extension);
+                    backbone[k] = if m.degrade_backbone { f_s * scale[k] } else { f_s };
+                }
+            });
+        w.neighbors.ensure(&w.nodes, &self.domain);
         let ctx = ContactContext {
             params: m,
             domain: &self.domain,
-            factors: &factors,
-            ids: &self.cells.id,
+            factors: &w.factors,
+            ids: &cells.id,
             seed: self.seed,
             step: self.step,
         };
         forces::node_forces(&ctx, &w.nodes, &w.neighbors, &mut w.node_force);
-        let k_int = m.internal_hardness_factor * m.hertz_stiffness;
-        w.backbone.clear();
-        for i in 0..n {
-            let rest = 2.0 * m.node_radius * self.cells.growth_progress[i];
-            let mut f = forces::backbone_force(k_int, rest, self.cells.separation[i], m.backbone_extension);
-            if m.degrade_backbone {
-                f *= factors.scale[i];
-            }
-            w.backbone.push(f);
-        }
-        self.work.factors = factors;
     }
 
     fn step_once(&mut self) -> Result<(), SimulationError> {
@@ -316,7 +304,6 @@ impl Simulation {
             self.relabel_all();
         }
         self.step += 1;
-        self.refresh_geometry();
         if changed {
             self.work.neighbors.invalidate();
         }
@@ -369,16 +356,24 @@ impl Simulation {
         let dt = self.config.dt;
         let t_next = self.time_at(self.step + 1);
         let c = &mut self.cells;
-        for i in 0..c.len() {
-            if c.alive[i] {
-                c.growth_progress[i] +=
-                    dt * c.growth_rate[i] * growth_regulation(self.work.backbone[i], m.stall_force, m.growth_steepness);
-                if c.scheduled_death[i] <= t_next {
-                    c.alive[i] = false;
-                    c.death_time[i] = t_next;
+        let (rate, scheduled, backbone) = (&c.growth_rate, &c.scheduled_death, &self.work.backbone);
+        c.growth_progress
+            .par_chunks_mut(CHUNK)
+            .zip(c.alive.par_chunks_mut(CHUNK))
+            .zip(c.death_time.par_chunks_mut(CHUNK))
+            .enumerate()
+            .for_each(|(chunk, ((g, alive), death))| {
+                for k in 0..g.len() {
+                    let i = chunk * CHUNK + k;
+                    if alive[k] {
+                        g[k] += dt * rate[i] * growth_regulation(backbone[i], m.stall_force, m.growth_steepness);
+                        if scheduled[i] <= t_next {
+                            alive[k] = false;
+                            death[k] = t_next;
+                        }
+                    }
                 }
-            }
-        }
+            });
         let mut changed = false;
         for i in 0..self.cells.len() {
             if self.cells.alive[i] && self.cells.growth_progress[i] >= 1.0 {
@@ -386,11 +381,11 @@ impl Simulation {
                 changed = true;
             }
         }
-        let t_deg = self.config.model.degradation_time;
-        let keep: Vec<bool> = (0..self.cells.len())
-            .map(|i| self.cells.alive[i] || t_next - self.cells.death_time[i] < t_deg - 0.5 * dt)
-            .collect();
-        if keep.iter().any(|k| !k) {
+        let limit = self.config.model.degradation_time - 0.5 * dt;
+        let c = &self.cells;
+        let expired = |i: usize| !c.alive[i] && t_next - c.death_time[i] >= limit;
+        if (0..c.len()).any(expired) {
+            let keep: Vec<bool> = (0..c.len()).map(|i| !expired(i)).collect();
             self.cells.retain(&keep);
             changed = true;
         }
@@ -595,6 +590,27 @@ impl Simulation {
         c.center = self.domain.wrap(c.center);
         Ok(())
     }
+}
+
+/// S_i at time t (1 while alive); under protocol "relabel" every cell has E =
+/// init.equilibration_degradation_factor during t < 0.
+fn scale_at(cfg: &Config, cells: &Cells, i: usize, t: f64) -> f64 {
+    if cells.alive[i] {
+        return 1.0;
+    }
+    let e = if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 {
+        cfg.init.equilibration_degradation_factor
+    } else {
+        cfg.clones[cells.clone[i] as usize].degradation_factor
+    };
+    degradation_scale(e, (t - cells.death_time[i]) / cfg.model.degradation_time)
+}
+
+fn build_pool(threads: usize) -> Result<rayon::ThreadPool, ConfigError> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .map_err(|e| ConfigError::new("threads", format!("cannot start {threads} threads: {e}")))
 }
 
 /// Node positions placed so far, hashed into squares of side >= one node diameter, so that
