@@ -311,6 +311,12 @@ impl Config {
     fn validate(&self) -> Result<(), ConfigError> {
         let m = &self.model;
         positive("dt", self.dt)?;
+        if self.threads > 1024 {
+            return Err(ConfigError::new(
+                "threads",
+                format!("{} is more than 1024; use 0 for all cores", self.threads),
+            ));
+        }
         if self.dt > 0.1 {
             return Err(ConfigError::value("dt", self.dt, "must be <= 0.1 (explicit Euler)"));
         }
@@ -396,8 +402,11 @@ impl Config {
         positive("observe.every", o.every)?;
         non_negative("observe.snapshot_every", o.snapshot_every)?;
         positive("observe.checkpoint_every", o.checkpoint_every)?;
-        if o.annulus_count == 0 {
-            return Err(ConfigError::new("observe.annulus_count", "must be >= 1"));
+        if o.annulus_count == 0 || o.annulus_count > 10_000 {
+            return Err(ConfigError::new(
+                "observe.annulus_count",
+                format!("{} must lie in 1 to 10000", o.annulus_count),
+            ));
         }
         for (name, list) in &o.regions {
             if list.is_empty() {
@@ -420,6 +429,22 @@ impl Config {
     /// and a disk must hold one full-grown cell.
     fn validate_size(&self) -> Result<(), ConfigError> {
         let bin = 2.0 * self.model.node_radius + self.neighbors.skin;
+        // the neighbour-search grid must fit in memory (2^26 bins: a 10^4 x 10^4 box)
+        const MAX_BINS: f64 = (1u64 << 26) as f64;
+        let (field, bins) = match self.geometry.kind {
+            GeometryKind::Periodic1d => ("geometry.length", self.geometry.length.unwrap() / bin),
+            GeometryKind::Periodic2d => {
+                let s = self.geometry.size.unwrap();
+                ("geometry.size", (s[0] / bin) * (s[1] / bin))
+            }
+            GeometryKind::Disk => ("geometry.radius", (2.0 * (self.geometry.radius.unwrap() + 1.0) / bin).powi(2)),
+        };
+        if bins > MAX_BINS {
+            return Err(ConfigError::new(
+                field,
+                format!("is too large: {bins:.3e} neighbour-search bins of side 2R + skin, at most {MAX_BINS:.3e} fit in memory"),
+            ));
+        }
         let check_side = |field: &str, v: f64| {
             if v < 3.0 * bin {
                 Err(ConfigError::value(

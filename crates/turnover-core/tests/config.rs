@@ -57,6 +57,12 @@ fn bad_inputs_name_the_field() {
         (format!("{clones}[init]\nprotocol = \"magic\""), "init.protocol"),
         (format!("{clones}[run]\nseed = -1"), "run.seed"),
         ("dt = = 3".to_string(), "bad.toml"),
+        (format!("{clones}[geometry]\nkind = \"periodic-2d\"\nsize = [1e6, 1e6]"), "geometry.size"),
+        (format!("{clones}[geometry]\nkind = \"disk\"\nradius = 1e9"), "geometry.radius"),
+        (format!("{clones}threads = 100000"), "threads"),
+        (format!("{clones}[observe]\nannulus_count = 0"), "observe.annulus_count"),
+        (format!("{clones}[observe]\nregions = {{ wall = [10] }}"), "observe.regions.wall"),
+        (format!("{clones}[observe]\nevery = 0.0"), "observe.every"),
     ];
     for (text, field) in cases {
         let e = error(&text);

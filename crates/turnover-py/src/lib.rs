@@ -29,6 +29,24 @@ create_exception!(
     "The simulation cannot continue; the message names the step and the cell."
 );
 
+/// Run engine code; a Rust panic (a bug) comes back as Err(message) instead of crossing into
+/// Python as a PanicException.
+fn catch_panic<T>(f: impl FnOnce() -> T) -> Result<T, PyErr> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)).map_err(|payload| {
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown panic".into());
+        SimulationError::new_err(format!("internal error in the turnover engine (a bug, please report it): {msg}"))
+    })
+}
+
+/// `catch_panic` for code that returns a PyResult itself.
+fn guarded<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    catch_panic(f)?
+}
+
 fn config_error(e: turnover_core::ConfigError) -> PyErr {
     ConfigError::new_err(e.to_string())
 }
@@ -159,6 +177,33 @@ fn node_weight(g: f64, weight_at_birth: f64) -> f64 {
 #[pyclass(module = "turnover._core")]
 struct Engine {
     sim: Simulation,
+    /// Set when an internal error interrupted a step: the state may be inconsistent.
+    poisoned: bool,
+}
+
+impl Engine {
+    fn wrap(sim: Simulation) -> Self {
+        Engine { sim, poisoned: false }
+    }
+
+    /// The simulation, unless an internal error left it inconsistent.
+    fn live(&mut self) -> PyResult<&mut Simulation> {
+        if self.poisoned {
+            return Err(SimulationError::new_err(
+                "this simulation stopped after an internal error; restart it from its last checkpoint",
+            ));
+        }
+        Ok(&mut self.sim)
+    }
+
+    /// Run `f` on the simulation; a panic poisons it.
+    fn run<T>(&mut self, f: impl FnOnce(&mut Simulation) -> PyResult<T>) -> PyResult<T> {
+        let sim = self.live()?;
+        catch_panic(|| f(sim)).unwrap_or_else(|panic| {
+            self.poisoned = true;
+            Err(panic)
+        })
+    }
 }
 
 fn column<'py, T: numpy::Element + Copy>(cells: &Bound<'py, PyDict>, key: &str, n: Option<usize>) -> PyResult<Vec<T>> {
@@ -183,7 +228,7 @@ impl Engine {
     #[new]
     fn new(config: &Bound<'_, PyAny>, seed: u64) -> PyResult<Self> {
         let cfg = parse_config(config)?;
-        Ok(Engine { sim: Simulation::new(cfg, seed).map_err(config_error)? })
+        guarded(|| Ok(Engine::wrap(Simulation::new(cfg, seed).map_err(config_error)?)))
     }
 
     #[staticmethod]
@@ -228,15 +273,16 @@ impl Engine {
                 scheduled_death: 0.0,
             });
         }
-        let sim = Simulation::from_cells(cfg, seed, time, list)
-            .map_err(|e| ConfigError::new_err(format!("cells.{}: {}", e.field, e.message)))?;
-        Ok(Engine { sim })
+        guarded(|| {
+            let sim = Simulation::from_cells(cfg, seed, time, list)
+                .map_err(|e| ConfigError::new_err(format!("cells.{}: {}", e.field, e.message)))?;
+            Ok(Engine::wrap(sim))
+        })
     }
 
     #[staticmethod]
     fn from_checkpoint(data: &[u8]) -> PyResult<Self> {
-        let sim = checkpoint::decode(data).map_err(|e| CheckpointError::new_err(e.to_string()))?;
-        Ok(Engine { sim })
+        guarded(|| Ok(Engine::wrap(checkpoint::decode(data).map_err(|e| CheckpointError::new_err(e.to_string()))?)))
     }
 
     fn checkpoint<'py>(&self, py: Python<'py>) -> Bound<'py, PyBytes> {
@@ -244,8 +290,8 @@ impl Engine {
     }
 
     fn advance(&mut self, py: Python<'_>, steps: u64) -> PyResult<()> {
-        let sim = &mut self.sim;
-        py.detach(|| sim.advance(steps)).map_err(|e| SimulationError::new_err(e.to_string()))
+        let advance = |sim: &mut Simulation| sim.advance(steps).map_err(|e| SimulationError::new_err(e.to_string()));
+        self.run(|sim| py.detach(|| advance(sim)))
     }
 
     fn steps_until(&self, time: f64) -> u64 {
@@ -314,7 +360,7 @@ impl Engine {
     }
 
     fn forces<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let f = self.sim.forces();
+        let f = self.run(|sim| Ok(sim.forces()))?;
         let n = f.backbone_force.len();
         let d = PyDict::new(py);
         d.set_item(
@@ -326,7 +372,7 @@ impl Engine {
     }
 
     fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let o = self.sim.observe();
+        let o = self.run(|sim| Ok(sim.observe()))?;
         let d = PyDict::new(py);
         let as_i64 = |v: Vec<u64>| v.into_iter().map(|x| x as i64).collect::<Vec<_>>();
         let tensor = |t: [[f64; 2]; 2]| Array2::from_shape_fn((2, 2), |(p, q)| t[p][q]);
