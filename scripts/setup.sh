@@ -12,13 +12,11 @@ if [[ ! -x .venv/bin/python ]]; then
     "$python_bin" -m venv .venv
 fi
 
-# Install the build tool and the runtime and test dependencies, only when one is missing.
-if ! .venv/bin/python -c "import maturin, numpy, matplotlib, tqdm, click, pytest, hypothesis" \
-    2>/dev/null || [[ ! -x .venv/bin/ruff ]]; then
-    echo "setup: installing Python dependencies into .venv"
-    .venv/bin/python -m pip install --quiet --disable-pip-version-check \
-        "maturin>=1.5,<2" "numpy>=1.24" "matplotlib>=3.7" "tqdm>=4.60" "click>=8.1" \
-        "pytest>=7.4" "hypothesis>=6.80" "ruff>=0.5"
+# The build tool; the package's own dependencies and its test extra (pyproject.toml, the one
+# list of them) are installed by `maturin develop --extras test` below.
+if ! .venv/bin/python -c "import maturin" 2>/dev/null; then
+    echo "setup: installing maturin into .venv"
+    .venv/bin/python -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2"
 fi
 
 echo "setup: building the engine (maturin develop --release; the first build takes minutes)"

@@ -27,3 +27,65 @@ def two_clones(e_high: float = 20.0, e_low: float = 0.0) -> list[dict[str, objec
         {"name": "H", "degradation_factor": e_high},
         {"name": "L", "degradation_factor": e_low},
     ]
+
+
+def assert_datasets_equal(a, b) -> None:
+    """Every variable and coordinate identical (values, dims, attributes), and the dataset
+    attributes too, except when the file was created."""
+    import xarray as xr
+
+    bare_a, bare_b = a.copy(), b.copy()
+    bare_a.attrs, bare_b.attrs = {}, {}
+    xr.testing.assert_identical(bare_a, bare_b)
+    skip = {"created"}
+    assert {k: v for k, v in a.attrs.items() if k not in skip} == {
+        k: v for k, v in b.attrs.items() if k not in skip
+    }
+
+
+def assert_trajectories_equal(path_a, path_b) -> None:
+    """The same frames: step, box, particles, bonds and every log array."""
+    import gsd.hoomd
+
+    with gsd.hoomd.open(path_a) as fa, gsd.hoomd.open(path_b) as fb:
+        assert len(fa) == len(fb)
+        for i, (x, y) in enumerate(zip(fa, fb, strict=True)):
+            assert x.configuration.step == y.configuration.step, i
+            np.testing.assert_array_equal(x.configuration.box, y.configuration.box)
+            assert x.particles.N == y.particles.N, i
+            assert x.particles.types == y.particles.types
+            for name in ("typeid", "position", "diameter"):
+                np.testing.assert_array_equal(
+                    getattr(x.particles, name), getattr(y.particles, name), err_msg=name
+                )
+            assert x.bonds.N == y.bonds.N
+            np.testing.assert_array_equal(x.bonds.group, y.bonds.group)
+            assert x.log.keys() == y.log.keys()
+            for key in x.log:
+                assert np.array_equal(x.log[key], y.log[key], equal_nan=True), (i, key)
+
+
+TINY_TOML = """\
+# A run of about half a second: 8 x 8 box, t = -10 to 10.
+[geometry]
+kind = "periodic-2d"
+size = [8.0, 8.0]
+
+[[clones]]
+name = "H"
+degradation_factor = 20.0
+
+[[clones]]
+name = "L"
+degradation_factor = 0.0
+
+[run]
+seed = 4
+equilibration_time = 10.0
+final_time = 10.0
+
+[observe]
+every = 1.0
+snapshot_every = 2.0
+checkpoint_every = 4.0
+"""

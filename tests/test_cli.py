@@ -1,8 +1,9 @@
-"""The `turnover` command: --version, and `demo` end to end at the quick scale."""
+"""The `turnover` command: --version, `demo` end to end at the quick scale, `run` and `info`."""
 
 from __future__ import annotations
 
 import csv
+import re
 import subprocess
 import sys
 
@@ -11,8 +12,10 @@ import pytest
 from click.testing import CliRunner
 
 import turnover
+from conftest import TINY_TOML, assert_datasets_equal
 from turnover import Config
 from turnover.cli import QUICK, demo_config, main
+from turnover.io.observables import read_observables
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -129,3 +132,78 @@ def test_installed_command_reports_errors_without_traceback(tmp_path):
     assert "Traceback" not in done.stderr
     assert "not empty" in done.stderr
     assert (tmp_path / "full" / "x").read_text() == "keep"
+
+
+# --- turnover run and turnover info --------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def cli_run(tmp_path_factory):
+    root = tmp_path_factory.mktemp("cli")
+    (root / "tiny.toml").write_text(TINY_TOML)
+    out = root / "run"
+    result = CliRunner().invoke(main, ["run", str(root / "tiny.toml"), "--out", str(out)])
+    return root, out, result
+
+
+def test_run_writes_a_run_directory(cli_run):
+    root, out, result = cli_run
+    assert result.exit_code == 0, result.output
+    assert {p.name for p in out.iterdir()} == {
+        "config.toml",
+        "observables.nc",
+        "trajectory.gsd",
+        "checkpoint.ckpt",
+        "status.json",
+    }
+    assert f"{out}: finished at t = 10, 21 observations, 11 frames" in result.output
+    # the same values as turnover.run from Python, seed and final time from the options
+    again = turnover.run(
+        root / "tiny.toml", root / "python", seed=9, final_time=2.0, progress=False
+    )
+    args = ["run", str(root / "tiny.toml"), "--out", str(root / "cli2")]
+    quiet = CliRunner().invoke(main, [*args, "--seed", "9", "--final-time", "2", "--quiet"])
+    assert quiet.exit_code == 0, quiet.output
+    assert quiet.output == ""
+    assert_datasets_equal(
+        read_observables(again / "observables.nc"),
+        read_observables(root / "cli2" / "observables.nc"),
+    )
+
+
+def test_info_describes_the_run_directory(cli_run):
+    _, out, _ = cli_run
+    result = CliRunner().invoke(main, ["info", str(out)])
+    assert result.exit_code == 0, result.output
+    text = result.output
+    assert f"{out}: turnover run directory" in text
+    for line in [
+        "status          finished",
+        "geometry        periodic-2d, 8 x 8",
+        "clones          H (E = 20), L (E = 0)",
+        "seed            4",
+        "time            from -10 to 10, checkpoint at t = 10",
+        "observations    21 (every 1), t = -10 to 10",
+        "frames          11 (every 2)",
+        f"written by      turnover {turnover.__version__}",
+    ]:
+        assert line in text, line
+    for name in ("config.toml", "observables.nc", "trajectory.gsd", "checkpoint.ckpt"):
+        assert re.search(rf"{re.escape(name)} +\d+(\.\d)? k?B", text), name
+
+
+def test_run_errors_are_one_line_without_traceback(cli_run, tmp_path):
+    root, out, _ = cli_run
+    tiny = str(root / "tiny.toml")
+    for args, expected in [
+        (["run", tiny, "--out", str(out)], "--overwrite"),
+        (["run", str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")], "none.toml"),
+        (["run", tiny, "--out", str(out), "--resume", "--seed", "3"], "seed 4, not 3"),
+        (["info", str(tmp_path)], "not a turnover run directory"),
+        (["info", str(tmp_path / "missing")], "no such directory"),
+    ]:
+        result = CliRunner().invoke(main, args)
+        assert result.exit_code == 1, args
+        assert expected in result.output, (args, result.output)
+        assert "Traceback" not in result.output
+        assert len(result.output.strip().splitlines()) == 1, result.output

@@ -261,4 +261,7 @@ def test_public_names():
     assert turnover.ConfigError is _core.ConfigError
     assert issubclass(turnover.ConfigError, ValueError)
     assert turnover.__version__ == _core.__version__
-    assert not hasattr(turnover, "run")
+    # `turnover.run` is the function; the module that implements it is turnover.runner
+    assert callable(turnover.run)
+    assert turnover.run.__module__ == "turnover.runner"
+    assert issubclass(turnover.RunDirectoryError, turnover.ConfigError)

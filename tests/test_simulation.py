@@ -212,6 +212,18 @@ def test_checkpoint_resume_is_bit_identical(tmp_path):
         np.testing.assert_array_equal(resumed.observe()[key], value)
 
 
+def test_checkpoint_resumes_on_another_thread_count(tmp_path):
+    cfg = box()
+    straight = Simulation(cfg, seed=22)
+    straight.run(until=-10.0)
+    first = Simulation(cfg, seed=22)
+    first.run(until=-15.0)
+    resumed = Simulation.load_checkpoint(first.save_checkpoint(tmp_path / "run.ckpt"), threads=2)
+    assert resumed.config.threads == 2
+    resumed.run(until=-10.0)
+    assert_states_identical(resumed.state(), straight.state())
+
+
 def test_checkpoint_write_is_atomic_and_replaces(tmp_path):
     sim = Simulation(box())
     path = tmp_path / "run.ckpt"

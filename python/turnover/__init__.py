@@ -8,7 +8,12 @@ the Python workflow around it::
     sim = turnover.Simulation(cfg, seed=7)
     sim.run(until=100.0, progress=True)
     st = sim.state()
+
+    turnover.run(cfg, out="runs/h-vs-l", seed=7)   # a run directory: observables.nc, ...
 """
+
+import importlib
+from typing import TYPE_CHECKING, Any
 
 from turnover._core import (
     CheckpointError,
@@ -24,11 +29,34 @@ from turnover.config import Config
 from turnover.simulation import Simulation
 from turnover.state import Forces, State
 
+if TYPE_CHECKING:
+    from turnover.io.trajectory import read_frame
+    from turnover.runner import RunDirectoryError, run
+
+#: Names imported on first use: the run workflow needs xarray and gsd, which take longer to
+#: import than the rest of the package (`turnover --version` should not wait for them).
+_LAZY = {
+    "run": "turnover.runner",
+    "RunDirectoryError": "turnover.runner",
+    "read_frame": "turnover.io.trajectory",
+}
+
+
+def __getattr__(name: str) -> Any:
+    module = _LAZY.get(name)
+    if module is None:
+        raise AttributeError(f"module 'turnover' has no attribute {name!r}")
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
 __all__ = [
     "CheckpointError",
     "Config",
     "ConfigError",
     "Forces",
+    "RunDirectoryError",
     "Simulation",
     "SimulationError",
     "State",
@@ -37,4 +65,6 @@ __all__ = [
     "degradation_scale",
     "growth_regulation",
     "node_weight",
+    "read_frame",
+    "run",
 ]

@@ -71,6 +71,9 @@ class Engine:
     def advance(self, steps: int) -> None:
         """Take `steps` time steps (GIL released). Raises SimulationError on blow-up."""
 
+    def set_threads(self, threads: int) -> None:
+        """Change the worker-thread count (0 = all cores); results do not depend on it."""
+
     def steps_until(self, time: float) -> int:
         """Number of steps from the current time to reach `time` (0 if already there)."""
 

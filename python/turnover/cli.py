@@ -1,10 +1,13 @@
 """The `turnover` command line.
 
     turnover --version
+    turnover run CONFIG.toml --out DIR [--seed N] [--resume] [--overwrite] [--final-time T]
+                 [--quiet]
+    turnover info DIR
     turnover demo --out DIR [--quick] [--overwrite] [--seed N] [--config FILE]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
-read) print one line and exit with status 1, without a traceback.
+read) print one line and exit with status 1, without a traceback; Ctrl-C exits with 130.
 """
 
 from __future__ import annotations
@@ -15,6 +18,7 @@ import math
 import time
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 import click
 import numpy as np
@@ -40,6 +44,157 @@ QUICK = {
 @click.version_option(__version__, "--version", "-V", prog_name="turnover")
 def main() -> None:
     """turnover: competition of growing, dividing and dying dumbbell cells."""
+
+
+@main.command("run")
+@click.argument("config_path", metavar="CONFIG.toml", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Run directory: config.toml, observables.nc, trajectory.gsd, checkpoint.ckpt.",
+)
+@click.option("--seed", type=click.IntRange(min=0), default=None, help="Override run.seed.")
+@click.option("--resume", is_flag=True, help="Continue the run in DIR from its checkpoint.")
+@click.option("--overwrite", is_flag=True, help="Replace the run in an existing DIR.")
+@click.option(
+    "--final-time",
+    "final_time",
+    type=float,
+    default=None,
+    help="Override run.final_time; with --resume, extend a finished run to this time.",
+)
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
+def run_command(
+    config_path: Path,
+    out: Path,
+    seed: int | None,
+    resume: bool,
+    overwrite: bool,
+    final_time: float | None,
+    quiet: bool,
+) -> None:
+    """Run one realization of CONFIG.toml into the directory DIR.
+
+    Observes every observe.every time units (from the random fill at t = -T_eq), writes GSD
+    snapshots every observe.snapshot_every (if > 0) and a checkpoint every
+    observe.checkpoint_every. A killed run continues with --resume; its files then hold the
+    same values as an uninterrupted run's.
+    """
+    from turnover.runner import describe, run
+
+    began = time.perf_counter()
+    with _one_line_errors(out):
+        run(
+            config_path,
+            out,
+            seed,
+            resume=resume,
+            overwrite=overwrite,
+            final_time=final_time,
+            progress=not quiet,
+        )
+        if not quiet:
+            info = describe(out)
+            status = info["status"]
+            frames = "" if info["frames"] is None else f", {info['frames']} frames"
+            click.echo(
+                f"{out}: {status['state']} at t = {status['time']:g}, "
+                f"{info['observations']} observations{frames}, "
+                f"{time.perf_counter() - began:.1f} s"
+            )
+
+
+@main.command()
+@click.argument("out", metavar="DIR", type=click.Path(path_type=Path))
+def info(out: Path) -> None:
+    """What the run directory DIR holds: config, progress, observations, frames, files."""
+    from turnover.runner import describe
+
+    with _one_line_errors(out):
+        click.echo(format_info(out, describe(out)))
+
+
+def format_info(out: Path, info: dict[str, Any]) -> str:
+    """The text of `turnover info`."""
+    status, cfg = info["status"], info["config"]
+    g = cfg.geometry
+    if g["kind"] == "periodic-1d":
+        geometry = f"periodic-1d, length {g['length']:g}"
+    elif g["kind"] == "periodic-2d":
+        geometry = f"periodic-2d, {g['size'][0]:g} x {g['size'][1]:g}"
+    else:
+        geometry = f"disk, radius {g['radius']:g}"
+    clones = ", ".join(f"{c['name']} (E = {c['degradation_factor']:g})" for c in cfg.clones)
+    state = status["state"]
+    if state == "running" and not info["in_use"]:
+        state = "stopped before the end (killed?); continue it with --resume"
+    elif state == "running":
+        state = f"running (pid {status['pid']})"
+    elif state in ("interrupted", "failed"):
+        state += "; continue it with --resume"
+    reached = "none yet" if status["time"] is None else f"t = {status['time']:g}"
+    o = cfg.observe
+    lines = [
+        f"{out}: turnover run directory",
+        f"  status          {state}",
+        f"  geometry        {geometry}",
+        f"  clones          {clones}",
+        f"  seed            {status['seed']}",
+        f"  time            from {status['start_time']:g} to {status['final_time']:g}, "
+        f"checkpoint at {reached}",
+    ]
+    if status.get("error"):
+        lines.append(f"  error           {status['error']}")
+    observations = info["observations"]
+    if observations is not None:
+        span = info.get("observed_times")
+        where = f", t = {span[0]:g} to {span[1]:g}" if span else ""
+        lines.append(f"  observations    {observations} (every {o['every']:g}){where}")
+    if info["frames"] is not None:
+        lines.append(f"  frames          {info['frames']} (every {o['snapshot_every']:g})")
+    for problem in info["problems"]:
+        lines.append(f"  problem         {problem}")
+    for name, size in info["files"].items():
+        lines.append(f"  {name:<16}{_size(size)}")
+    lines.append(
+        f"  written by      turnover {status['turnover_version']} ({status['git_commit']})"
+    )
+    return "\n".join(lines)
+
+
+def _size(n: int) -> str:
+    for unit in ("B", "kB", "MB", "GB"):
+        if n < 1000 or unit == "GB":
+            return f"{n} {unit}" if unit == "B" else f"{n:.1f} {unit}"
+        n /= 1000
+    raise AssertionError("unreachable")
+
+
+class _one_line_errors:
+    """Turn the errors a user can cause into one line on stderr and exit status 1 (130 for
+    Ctrl-C), never a traceback."""
+
+    def __init__(self, out: Path) -> None:
+        self.out = out
+
+    def __enter__(self) -> None:
+        return None
+
+    def __exit__(self, kind: type[BaseException] | None, error: Any, tb: Any) -> bool:
+        if kind is None or issubclass(kind, click.exceptions.Exit):
+            return False
+        if issubclass(kind, KeyboardInterrupt):
+            click.echo(
+                f"interrupted; continue with: turnover run ... --out {self.out} --resume", err=True
+            )
+            raise SystemExit(130)
+        if issubclass(kind, (ConfigError, CheckpointError, SimulationError, OSError)):
+            raise click.ClickException(str(error)) from None
+        if issubclass(kind, Exception):
+            raise click.ClickException(f"unexpected {kind.__name__}: {error}") from None
+        return False
 
 
 def demo_config() -> Config:

@@ -11,6 +11,7 @@ import os
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from tqdm import tqdm
 
 from turnover import _core
@@ -59,8 +60,13 @@ class Simulation:
         return cls._wrap(engine)
 
     @classmethod
-    def load_checkpoint(cls, path: str | os.PathLike[str]) -> Simulation:
+    def load_checkpoint(
+        cls, path: str | os.PathLike[str], threads: int | None = None
+    ) -> Simulation:
         """Restore a checkpoint written by `save_checkpoint`, with its config and seed.
+
+        `threads` (0 = all cores) replaces the checkpoint's thread count; the trajectory does
+        not depend on it.
 
         Raises CheckpointError (naming the file) for a missing, unreadable, truncated,
         corrupted or wrong-version file.
@@ -76,6 +82,8 @@ class Simulation:
             engine = _core.Engine.from_checkpoint(data)
         except CheckpointError as e:
             raise CheckpointError(f"{path}: {e}") from None
+        if threads is not None:
+            engine.set_threads(threads)
         return cls._wrap(engine)
 
     def save_checkpoint(self, path: str | os.PathLike[str]) -> Path:
@@ -124,6 +132,10 @@ class Simulation:
     def state(self) -> State:
         """The cells present now (alive, and dead until removal), as numpy arrays."""
         return State(**self._engine.state())
+
+    def degradation_scales(self) -> np.ndarray:
+        """S_i of every cell now (spec 6.2; 1 while alive), in the order of `state`."""
+        return self._engine.degradation_scales()
 
     def forces(self) -> Forces:
         """Forces of the current state, without stepping."""

@@ -294,6 +294,11 @@ impl Engine {
         self.run(|sim| py.detach(|| advance(sim)))
     }
 
+    /// Change the worker-thread count (results do not depend on it).
+    fn set_threads(&mut self, threads: usize) -> PyResult<()> {
+        self.run(|sim| sim.set_threads(threads).map_err(config_error))
+    }
+
     fn steps_until(&self, time: f64) -> u64 {
         self.sim.steps_until(time)
     }

@@ -1,0 +1,48 @@
+"""Analyses of saved data: pure functions from arrays to arrays or result objects.
+
+Nothing here runs a simulation. Each function documents its units, its formula and where the
+formula comes from (the paper, ``shared/docs/model-spec.md`` or ``shared/docs/pid-spec.md``).
+
+* `theory`: the model's closed-form predictions, S(E, g), k_deg(E), the active fraction and
+  density, time in generations.
+* `discretize`: binning with the conventions of InformationMeasures.jl.
+* `pid`: partial information decomposition (Williams-Beer I_min), from samples or a table.
+* `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
+"""
+
+from turnover.analysis.discretize import bayesian_blocks_edges, discretize
+from turnover.analysis.pid import PIDResult, pid, pid_from_pmf
+from turnover.analysis.pid_baselines import (
+    PIDNull,
+    PIDResampling,
+    neighbouring_bins,
+    pid_bin_sweep,
+    pid_bootstrap,
+    pid_permutation_null,
+)
+from turnover.analysis.theory import (
+    active_density,
+    active_fraction,
+    degradation_rate,
+    degradation_scale,
+    generations,
+)
+
+__all__ = [
+    "PIDNull",
+    "PIDResampling",
+    "PIDResult",
+    "active_density",
+    "active_fraction",
+    "bayesian_blocks_edges",
+    "degradation_rate",
+    "degradation_scale",
+    "discretize",
+    "generations",
+    "neighbouring_bins",
+    "pid",
+    "pid_bin_sweep",
+    "pid_bootstrap",
+    "pid_from_pmf",
+    "pid_permutation_null",
+]

@@ -1,0 +1,383 @@
+"""The observables of one run as one xarray Dataset, written to netCDF-4/HDF5 (h5netcdf).
+
+`observations_to_dataset` turns the sums that `Simulation.observe()` returns (one dict per
+observation time; spec section 9) into the quantities the paper analyses: counts and fitness
+per clone, active density, the two pressure measures (mean backbone force F_int and the virial)
+with the stress tensors, and in the disk the same per equal-area annulus and per named region.
+Ratios are formed here, from the engine's sums, and nowhere else; a ratio with a zero
+denominator (no cells of that kind) is NaN.
+
+Units: length = node diameter (R = 0.5), time = the paper's time unit (k_death = 0.01), force
+= the unit fixed by the Hertz prefactor K = 100 (docs/model.md, Units). `docs/output.md`
+lists every variable.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from turnover._atomic import atomic_path
+from turnover._provenance import __version__, git_commit, now
+from turnover.config import Config
+
+#: Version of the layout of observables.nc: bumped when a variable is renamed, removed or
+#: changes meaning (new variables do not bump it).
+SCHEMA_VERSION = 1
+
+LENGTH = "node diameter"
+TIME = "time unit"
+FORCE = "force unit"
+ENGINE = "h5netcdf"
+
+
+def dimension(config: Config) -> int:
+    """D: 1 for the ring, 2 for the box and the disk."""
+    return 1 if config.geometry["kind"] == "periodic-1d" else 2
+
+
+def measure(config: Config) -> float:
+    """A: the ring's length L (1D), the box's area Lx Ly, or the disk's area pi R_c^2."""
+    g = config.geometry
+    if g["kind"] == "periodic-1d":
+        return float(g["length"])
+    if g["kind"] == "periodic-2d":
+        return float(g["size"][0]) * float(g["size"][1])
+    return math.pi * float(g["radius"]) ** 2
+
+
+def observations_to_dataset(
+    observations: Sequence[Mapping[str, Any]],
+    config: Config,
+    *,
+    seed: int,
+    created: str | None = None,
+) -> xr.Dataset:
+    """One Dataset from observe() dicts of one run, in time order (at least one).
+
+    Dimensions ``time``, ``clone``, ``i``/``j`` (tensor components x, y), and in the disk
+    ``annulus`` and ``region``. Attributes: the resolved config (TOML text), the seed, the
+    turnover version, the git commit, the schema version, the geometry and the creation time
+    (`created`, default now).
+    """
+    obs = list(observations)
+    if not obs:
+        raise ValueError("observations_to_dataset needs at least one observation")
+    d = dimension(config)
+    area = measure(config)
+    per_length = f"1/{LENGTH}" if d == 1 else f"1/{LENGTH}^2"
+    pressure_units = FORCE if d == 1 else f"{FORCE}/{LENGTH}"
+    clones = config.clones
+
+    def stack(key: str, dtype: type[np.generic]) -> np.ndarray:
+        return np.stack([np.asarray(o[key], dtype=dtype) for o in obs])
+
+    time = stack("time", np.float64)
+    alive = stack("alive", np.int64)
+    dead = stack("dead", np.int64)
+    total = alive + dead
+    interacting = stack("interacting", np.int64)
+    force_alive = stack("backbone_force_alive", np.float64)
+    force_dead = stack("backbone_force_dead", np.float64)
+    virial_contact = stack("virial_contact", np.float64)
+    virial_backbone = stack("virial_backbone", np.float64)
+    virial = virial_contact + virial_backbone
+
+    tc, tij = ("time", "clone"), ("time", "i", "j")
+    variables: dict[str, tuple[tuple[str, ...], np.ndarray, str, str]] = {
+        "count_alive": (tc, alive, "1", "alive cells of the clone"),
+        "count_dead": (tc, dead, "1", "dead cells of the clone not yet removed"),
+        "count_total": (tc, total, "1", "cells of the clone present, alive + dead (N)"),
+        "count_interacting": (
+            tc,
+            interacting,
+            "1",
+            "alive cells plus dead cells with S >= effective_removal_threshold",
+        ),
+        "fitness": (
+            tc,
+            _ratio(total, total.sum(axis=1, keepdims=True)),
+            "1",
+            "share of the cells present, N_clone / N^t",
+        ),
+        "active_density": (
+            ("time",),
+            alive.sum(axis=1) / area,
+            per_length,
+            "alive cells (all clones) per " + ("length" if d == 1 else "area"),
+        ),
+        "backbone_force_alive_mean": (
+            ("time",),
+            _ratio(force_alive.sum(axis=1), alive.sum(axis=1)),
+            FORCE,
+            "mean backbone force F_int over the alive cells (homeostatic pressure P^h)",
+        ),
+        "backbone_force_alive_mean_per_clone": (
+            tc,
+            _ratio(force_alive, alive),
+            FORCE,
+            "mean backbone force F_int over the alive cells of the clone",
+        ),
+        "backbone_force_all_mean": (
+            ("time",),
+            _ratio(force_alive.sum(axis=1) + force_dead.sum(axis=1), total.sum(axis=1)),
+            FORCE,
+            "mean backbone force F_int over all cells present, alive and dead",
+        ),
+        "virial_pressure": (
+            ("time",),
+            np.trace(virial, axis1=1, axis2=2) / (d * area),
+            pressure_units,
+            "virial pressure (sum of r.F over contacts + sum of b f_s over cells) / (D A)",
+        ),
+        "stress_contact": (
+            tij,
+            -virial_contact / area,
+            pressure_units,
+            "contact stress tensor -(1/A) sum of r (x) F over contacting node pairs",
+        ),
+        "stress_backbone": (
+            tij,
+            -virial_backbone / area,
+            pressure_units,
+            "backbone stress tensor -(1/A) sum of b f_s e (x) e over cells",
+        ),
+        "stress_total": (
+            tij,
+            -virial / area,
+            pressure_units,
+            "stress tensor of contacts and backbones (no wall term)",
+        ),
+    }
+    coords: dict[str, Any] = {
+        "time": ("time", time, {"units": TIME, "long_name": "simulation time t"}),
+        "step": ("time", stack("step", np.int64), {"units": "1", "long_name": "engine step"}),
+        "clone": ("clone", [c["name"] for c in clones], {"long_name": "clone name"}),
+        "degradation_factor": (
+            "clone",
+            np.array([c["degradation_factor"] for c in clones], dtype=np.float64),
+            {"units": "1", "long_name": "degradation factor E of the clone"},
+        ),
+        "i": ("i", ["x", "y"], {"long_name": "tensor row component"}),
+        "j": ("j", ["x", "y"], {"long_name": "tensor column component"}),
+    }
+    if config.geometry["kind"] == "disk":
+        radius = float(config.geometry["radius"])
+        variables["wall_force_per_length"] = (
+            ("time",),
+            stack("wall_force", np.float64) / (2 * math.pi * radius),
+            f"{FORCE}/{LENGTH}",
+            "sum of |F_wall| over nodes per wall length 2 pi R_c",
+        )
+        variables["virial_wall"] = (
+            tij,
+            stack("virial_wall", np.float64),
+            f"{FORCE}*{LENGTH}",
+            "wall virial: sum of x (x) F_wall over nodes",
+        )
+        _add_annuli(variables, coords, obs, config, per_length, pressure_units)
+
+    ds = xr.Dataset(
+        {
+            name: (dims, data, {"units": units, "long_name": long_name})
+            for name, (dims, data, units, long_name) in variables.items()
+        },
+        coords=coords,
+    )
+    ds.attrs.update(
+        title="turnover observables",
+        geometry=str(config.geometry["kind"]),
+        dimension=np.int64(d),
+        measure=np.float64(area),
+        seed=np.uint64(seed),
+        config=config.to_toml(),
+        turnover_version=__version__,
+        git_commit=git_commit(),
+        schema_version=np.int64(SCHEMA_VERSION),
+        created=now() if created is None else created,
+    )
+    return ds
+
+
+def _add_annuli(
+    variables: dict[str, tuple[tuple[str, ...], np.ndarray, str, str]],
+    coords: dict[str, Any],
+    obs: list[Mapping[str, Any]],
+    config: Config,
+    per_length: str,
+    pressure_units: str,
+) -> None:
+    """Per equal-area annulus k and per named region (a set of annuli; sums are added over
+    the region's annuli before dividing). Annulus areas are pi (r_{k+1}^2 - r_k^2), the
+    outermost one up to R_c, although that annulus also holds cell parts pressed past it."""
+    edges = np.asarray(obs[0]["annulus_edges"], dtype=np.float64)
+    area = math.pi * (edges[1:] ** 2 - edges[:-1] ** 2)
+    n_a = area.shape[0]
+    regions = config.observe["regions"]
+    member = np.zeros((len(regions), n_a), dtype=bool)
+    for r, annuli in enumerate(regions.values()):
+        member[r, list(annuli)] = True
+    coords.update(
+        annulus=("annulus", np.arange(n_a, dtype=np.int64), {"long_name": "annulus index k"}),
+        annulus_inner_radius=(
+            "annulus",
+            edges[:-1],
+            {"units": LENGTH, "long_name": "inner radius r_k = R_c sqrt(k / n_a)"},
+        ),
+        annulus_outer_radius=(
+            "annulus",
+            edges[1:],
+            {
+                "units": LENGTH,
+                "long_name": "outer radius r_{k+1} (the outermost annulus is open-ended)",
+            },
+        ),
+        annulus_area=(
+            "annulus",
+            area,
+            {"units": f"{LENGTH}^2", "long_name": "annulus area pi (r_{k+1}^2 - r_k^2)"},
+        ),
+        region=("region", list(regions), {"long_name": "region name"}),
+        region_annuli=(
+            ("region", "annulus"),
+            member,
+            {"long_name": "the annuli that make up the region"},
+        ),
+        region_area=(
+            "region",
+            member @ area,
+            {"units": f"{LENGTH}^2", "long_name": "region area (sum of its annuli)"},
+        ),
+    )
+
+    def stack(key: str) -> np.ndarray:
+        return np.stack([np.asarray(o[key], dtype=np.float64) for o in obs])
+
+    alive = stack("annulus_alive")  # (time, annulus, clone)
+    dead = stack("annulus_dead")
+    sums = {
+        "alive": alive,
+        "dead": dead,
+        "total": alive + dead,
+        "virial": stack("annulus_virial"),  # (time, annulus)
+        "force": stack("annulus_backbone_force_alive"),
+        "nematic": stack("annulus_nematic"),
+        "weight": stack("annulus_weight"),
+        "area": area,
+    }
+    for dim, s in (("annulus", sums), ("region", _region_sums(sums, member))):
+        tc, t = ("time", dim, "clone"), ("time", dim)
+        alive_all = s["alive"].sum(axis=2)
+        variables.update(
+            {
+                f"{dim}_alive": (
+                    tc,
+                    s["alive"],
+                    "1",
+                    f"area-weighted alive cells of the clone in the {dim}",
+                ),
+                f"{dim}_dead": (
+                    tc,
+                    s["dead"],
+                    "1",
+                    f"area-weighted dead cells of the clone in the {dim}",
+                ),
+                f"{dim}_total": (
+                    tc,
+                    s["total"],
+                    "1",
+                    f"area-weighted cells present in the {dim}, alive + dead",
+                ),
+                f"{dim}_fitness": (
+                    tc,
+                    _ratio(s["total"], s["total"].sum(axis=2, keepdims=True)),
+                    "1",
+                    f"local fitness: the clone's share of the area-weighted cells in the {dim}",
+                ),
+                f"{dim}_active_density": (
+                    t,
+                    alive_all / s["area"],
+                    per_length,
+                    f"area weight of the alive cells per {dim} area",
+                ),
+                f"{dim}_virial_pressure": (
+                    t,
+                    s["virial"] / (2 * s["area"]),
+                    pressure_units,
+                    f"local virial pressure: area-weighted cell virial shares / (2 x {dim} area)",
+                ),
+                f"{dim}_backbone_force_alive_mean": (
+                    t,
+                    _ratio(s["force"], alive_all),
+                    FORCE,
+                    f"area-weighted mean backbone force F_int of the alive cells in the {dim}",
+                ),
+                f"{dim}_nematic_order": (
+                    t,
+                    _ratio(s["nematic"], s["weight"]),
+                    "1",
+                    f"nematic order Phi = sum w phi / sum w in the {dim}"
+                    " (+1 radial, -1 tangential)",
+                ),
+            }
+        )
+
+
+def _region_sums(sums: dict[str, np.ndarray], member: np.ndarray) -> dict[str, np.ndarray]:
+    """Sums over each region's annuli: member is (region, annulus)."""
+    m = member.astype(np.float64)
+    out = {}
+    for key, value in sums.items():
+        if key == "area":
+            out[key] = m @ value
+        elif value.ndim == 3:  # (time, annulus, clone)
+            out[key] = np.einsum("ra,tac->trc", m, value)
+        else:  # (time, annulus)
+            out[key] = value @ m.T
+    return out
+
+
+def _ratio(numerator: Any, denominator: Any) -> np.ndarray:
+    """numerator / denominator, NaN where the denominator is 0 (no warning)."""
+    num, den = np.broadcast_arrays(
+        np.asarray(numerator, dtype=np.float64), np.asarray(denominator, dtype=np.float64)
+    )
+    out = np.full(num.shape, np.nan)
+    np.divide(num, den, out=out, where=den != 0)
+    return out
+
+
+def append_observations(old: xr.Dataset, new: xr.Dataset) -> xr.Dataset:
+    """`old` followed by `new` along time (a resumed run): attributes of `new`, except
+    `created`, which stays that of `old`."""
+    ds = xr.concat(
+        [old, new],
+        dim="time",
+        data_vars="minimal",
+        coords="minimal",
+        compat="override",
+        join="override",
+        combine_attrs="override",
+    )
+    ds.attrs = {**new.attrs, "created": old.attrs.get("created", new.attrs["created"])}
+    return ds
+
+
+def write_observables(ds: xr.Dataset, path: str | os.PathLike[str]) -> Path:
+    """Write `ds` to `path` (netCDF-4, h5netcdf engine) atomically: a reader sees the old file
+    or the whole new one."""
+    path = Path(path)
+    with atomic_path(path) as tmp:
+        ds.to_netcdf(tmp, engine=ENGINE)
+    return path
+
+
+def read_observables(path: str | os.PathLike[str]) -> xr.Dataset:
+    """Read an observables file into memory (the file is closed on return)."""
+    return xr.load_dataset(path, engine=ENGINE)

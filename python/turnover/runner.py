@@ -1,0 +1,599 @@
+"""One realization in one run directory: build, step, observe, write, checkpoint, resume.
+
+`run` (exported as `turnover.run`) writes into the directory ``out``:
+
+* ``config.toml``: the resolved config, with the run's seed and final time;
+* ``observables.nc``: the observations (`turnover.io.observables`), rewritten atomically at
+  every checkpoint;
+* ``trajectory.gsd``: snapshots (`turnover.io.trajectory`), only if ``observe.snapshot_every``
+  > 0; append-only, committed at every checkpoint;
+* ``checkpoint.ckpt``: the engine checkpoint (docs/decisions/0006-checkpoint-format.md);
+* ``status.json``: state (running, finished, interrupted, failed), the time of the last
+  checkpoint, seed and version.
+
+Observations are taken at the first state and on the grid t = k ``observe.every`` (k an
+integer, t < 0 included), snapshots at the first state and on t = k ``observe.snapshot_every``,
+checkpoints at the first state, on t = k ``observe.checkpoint_every`` and at the end. At a
+checkpoint the GSD file is flushed, then observables.nc rewritten, then the checkpoint written,
+then status.json: a run killed at any moment leaves files that hold everything up to the last
+checkpoint, and perhaps more, which ``resume=True`` drops before it continues. Since the
+trajectory does not depend on when it is observed or checkpointed (architecture.md,
+Contracts), a resumed run's files hold the same values as an uninterrupted run's.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import math
+import os
+import socket
+import time as clock
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+from tqdm import tqdm
+
+from turnover._atomic import atomic_write
+from turnover._core import ConfigError, SimulationError
+from turnover._provenance import __version__, git_commit, now
+from turnover.config import Config
+from turnover.io import observables, trajectory
+from turnover.simulation import Simulation, _seed
+
+CONFIG_FILE = "config.toml"
+OBSERVABLES_FILE = "observables.nc"
+TRAJECTORY_FILE = "trajectory.gsd"
+CHECKPOINT_FILE = "checkpoint.ckpt"
+STATUS_FILE = "status.json"
+RUN_FILES = (CONFIG_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, CHECKPOINT_FILE, STATUS_FILE)
+#: ``format`` entry of status.json that marks a turnover run directory.
+STATUS_FORMAT = "turnover-run"
+#: Config entries that may differ between a run directory and the config that resumes it:
+#: the seed and final time are the run's own (``seed=``, ``final_time=``), and the thread
+#: count does not change the trajectory.
+RESUME_FREE_KEYS = frozenset({"threads", "run.seed", "run.final_time"})
+#: Longest stretch of simulated time between two updates of the progress bar.
+CHUNK_TIME = 1.0
+#: The progress bar appears only for runs that last longer than this (seconds).
+PROGRESS_DELAY = 3.0
+_TOML_SEED_LIMIT = 2**63
+
+
+class RunDirectoryError(ConfigError):
+    """A run directory cannot be used as asked (exists, is not a run directory, holds a run
+    of another config or seed, or lacks a file that resuming needs)."""
+
+
+def run(
+    config: Config | str | os.PathLike[str] | None,
+    out: str | os.PathLike[str],
+    seed: int | None = None,
+    *,
+    resume: bool = False,
+    overwrite: bool = False,
+    final_time: float | None = None,
+    progress: bool = True,
+) -> Path:
+    """Run one realization of `config` into the directory `out` and return its path.
+
+    `config` is a `Config` or the path of a TOML file; with ``resume=True`` it may be None
+    (the run directory's own config.toml). `seed` overrides ``run.seed`` and `final_time`
+    ``run.final_time``.
+
+    Without `resume` or `overwrite` an existing non-empty `out` is refused. `overwrite`
+    replaces the run files in it. ``resume=True`` continues the run in `out` from its last
+    checkpoint (a killed run); with `final_time` later than the run's it extends a finished
+    run; an empty or missing `out` starts a new run. Resuming refuses a directory that is not
+    a run directory, a config that differs from the run's (the keys are named; the thread
+    count, ``run.seed`` and ``run.final_time`` may differ) and a `seed` that is not the run's.
+
+    `progress` shows a progress bar (time reached, cells present, speed) on stderr for runs
+    that last more than a few seconds. Raises `RunDirectoryError` (a `ConfigError`) for the
+    refusals above, `ConfigError` for a bad config, `SimulationError` if the simulation blows
+    up (the last checkpoint stays usable).
+    """
+    out = Path(out)
+    if resume and overwrite:
+        raise ConfigError("resume and overwrite exclude each other: choose one")
+    if out.exists() and not out.is_dir():
+        raise RunDirectoryError(f"{out}: exists and is not a directory")
+    status = _read_status(out)
+    if config is None:
+        if not (resume and status is not None):
+            raise ConfigError("a config is needed, except to resume an existing run directory")
+        config = out / CONFIG_FILE
+    if not isinstance(config, Config):
+        config = Config.from_toml(config)
+
+    if resume and status is not None:
+        _refuse_if_in_use(out, status)
+        if (out / CHECKPOINT_FILE).exists():
+            run_seed = _check_resumable(out, config, status, seed)
+            job = _Job.resumed(out, config, status, run_seed, final_time)
+            job.execute(progress)
+            return out
+        # killed before its first checkpoint: nothing to keep, start it again
+        if seed is None:
+            seed = int(status["seed"])
+        if final_time is None:
+            final_time = float(status["final_time"])
+    elif resume:
+        if _non_empty(out):
+            raise RunDirectoryError(
+                f"{out}: not a turnover run directory (no {STATUS_FILE}); nothing to resume there"
+            )
+    elif _non_empty(out):
+        if not overwrite:
+            raise RunDirectoryError(
+                f"{out}: exists and is not empty; pass --overwrite (overwrite=True) to "
+                "replace the run in it or --resume (resume=True) to continue it"
+            )
+        if status is not None:
+            _refuse_if_in_use(out, status)
+    job = _Job.fresh(out, config, seed, final_time)  # a bad config fails before any deletion
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_run_files(out)
+    job.start()
+    job.execute(progress)
+    return out
+
+
+class _Job:
+    """The state of one invocation of `run`: the simulation, the observations taken by this
+    process, those kept from earlier processes, and the open trajectory."""
+
+    def __init__(
+        self,
+        out: Path,
+        config: Config,
+        sim: Simulation,
+        *,
+        seed: int,
+        final_time: float,
+        start_time: float,
+        created: str,
+        kept: xr.Dataset | None,
+        kept_frames: int,
+        fresh: bool,
+    ) -> None:
+        self.out = out
+        self.config = config
+        self.sim = sim
+        self.seed = seed
+        self.final_time = final_time
+        self.start_time = start_time
+        self.created = created
+        self.kept = kept
+        self.observations: list[dict[str, Any]] = []
+        self.fresh = fresh
+        self.frames = kept_frames
+        # the last checkpoint on disk, and whether this process has written one
+        self.checkpoint_step: int | None = None if fresh else sim.step
+        self.checkpoint_time: float | None = None if fresh else sim.time
+        self.checkpointed = False
+        self.every = float(config.observe["every"])
+        self.snapshot_every = float(config.observe["snapshot_every"])
+        self.checkpoint_every = float(config.observe["checkpoint_every"])
+        self.trajectory: trajectory.TrajectoryWriter | None = None
+
+    @classmethod
+    def fresh(cls, out: Path, config: Config, seed: int | None, final_time: float | None) -> _Job:
+        run_seed = _seed(config, seed)
+        config = _effective_config(config, run_seed, final_time)
+        sim = Simulation(config, seed=run_seed)
+        job = cls(
+            out,
+            config,
+            sim,
+            seed=run_seed,
+            final_time=float(config.run["final_time"]),
+            start_time=sim.time,
+            created=now(),
+            kept=None,
+            kept_frames=0,
+            fresh=True,
+        )
+        return job
+
+    def start(self) -> None:
+        """Mark the (emptied) directory as this run's: status.json first, so that a kill at
+        any moment leaves a directory that --resume accepts."""
+        self.write_status("running")
+        atomic_write(self.out / CONFIG_FILE, self.config.to_toml().encode())
+
+    @classmethod
+    def resumed(
+        cls,
+        out: Path,
+        config: Config,
+        status: dict[str, Any],
+        seed: int,
+        final_time: float | None,
+    ) -> _Job:
+        sim = Simulation.load_checkpoint(out / CHECKPOINT_FILE, threads=config.threads)
+        if sim.seed != seed:
+            raise RunDirectoryError(
+                f"{out}: {CHECKPOINT_FILE} holds seed {sim.seed}, {STATUS_FILE} seed {seed}"
+            )
+        final = float(status["final_time"] if final_time is None else final_time)
+        if final < sim.time - 0.5 * sim.dt:
+            raise RunDirectoryError(
+                f"{out}: final time {final:g} is before the time the run has reached ({sim.time:g})"
+            )
+        config = _effective_config(config, seed, final)
+        path = out / OBSERVABLES_FILE
+        try:
+            kept = observables.read_observables(path)
+        except (OSError, ValueError) as e:
+            raise RunDirectoryError(f"{path}: cannot be read to resume the run ({e})") from None
+        kept = kept.isel(time=kept["step"].values <= sim.step)
+        frames = 0
+        if float(config.observe["snapshot_every"]) > 0:
+            gsd_path = out / TRAJECTORY_FILE
+            if not gsd_path.exists():
+                raise RunDirectoryError(f"{gsd_path}: missing; cannot resume the run")
+            try:
+                frames = int(np.count_nonzero(trajectory.frame_steps(gsd_path) <= sim.step))
+                trajectory.keep_frames(gsd_path, frames)
+            except (OSError, RuntimeError, ValueError) as e:
+                raise RunDirectoryError(
+                    f"{gsd_path}: cannot be read to resume the run ({e})"
+                ) from None
+        _remove_temporaries(out)
+        job = cls(
+            out,
+            config,
+            sim,
+            seed=seed,
+            final_time=final,
+            start_time=float(status["start_time"]),
+            created=str(kept.attrs.get("created", now())),
+            kept=kept,
+            kept_frames=frames,
+            fresh=False,
+        )
+        atomic_write(out / CONFIG_FILE, config.to_toml().encode())
+        return job
+
+    # --- the loop ------------------------------------------------------------------------
+
+    def execute(self, progress: bool) -> None:
+        engine = self.sim._engine
+        if not self.fresh and self.steps_to(self.final_time) == 0 and self.finished_before():
+            return
+        try:
+            if self.snapshot_every > 0:
+                path = self.out / TRAJECTORY_FILE
+                self.trajectory = trajectory.TrajectoryWriter(
+                    path, self.config, append=not self.fresh
+                )
+            if self.fresh:
+                self.observe()
+                self.snapshot()
+                self.checkpoint()
+            with self.progress_bar(progress) as update:
+                while self.steps_to(self.final_time) > 0:
+                    t_obs = self.next_grid_time(self.every)
+                    t_snap = self.next_grid_time(self.snapshot_every)
+                    t_ckpt = self.next_grid_time(self.checkpoint_every)
+                    steps = min(self.steps_to(t) for t in (t_obs, t_snap, t_ckpt, self.final_time))
+                    self.advance(steps, update)
+                    if self.steps_to(t_obs) == 0:
+                        self.observe()
+                    if self.steps_to(t_snap) == 0:
+                        self.snapshot()
+                    if self.steps_to(t_ckpt) == 0 or self.steps_to(self.final_time) == 0:
+                        self.checkpoint()
+            if not self.checkpointed or self.checkpoint_step != engine.step:
+                self.checkpoint()
+        except SimulationError as e:
+            self.write_status("failed", error=str(e))
+            raise
+        except KeyboardInterrupt:
+            self.write_status("interrupted")
+            raise
+        finally:
+            if self.trajectory is not None:
+                self.trajectory.close()
+
+    def finished_before(self) -> bool:
+        status = _read_status(self.out)
+        return status is not None and status.get("state") == "finished"
+
+    def steps_to(self, t: float) -> int:
+        """Steps from now to time t; 0 once the step at which t is reached is reached."""
+        if math.isinf(t):
+            return _NEVER
+        return self.sim._engine.steps_until(t)
+
+    def next_grid_time(self, every: float) -> float:
+        """The first t = k every (k an integer) that lies after the current step."""
+        if every <= 0:
+            return math.inf
+        k = math.floor(self.sim.time / every) - 1
+        while self.steps_to(k * every) == 0:
+            k += 1
+        return k * every
+
+    def advance(self, steps: int, update: Any) -> None:
+        engine = self.sim._engine
+        chunk = max(1, round(CHUNK_TIME / engine.dt))
+        while steps > 0:
+            k = min(chunk, steps)
+            cells = engine.cell_count
+            engine.advance(k)
+            steps -= k
+            update(2 * cells * k)
+
+    @contextlib.contextmanager
+    def progress_bar(self, progress: bool) -> Iterator[Any]:
+        engine = self.sim._engine
+        start = engine.time
+        began = clock.perf_counter()
+        node_steps = 0
+        with tqdm(
+            total=round(self.final_time - start, 6),
+            disable=not progress or self.steps_to(self.final_time) == 0,
+            delay=PROGRESS_DELAY,
+            unit="t",
+            desc="turnover",
+            bar_format="{l_bar}{bar}| {postfix} [{elapsed}<{remaining}]",
+            dynamic_ncols=True,
+        ) as bar:
+
+            def update(done: int) -> None:
+                nonlocal node_steps
+                node_steps += done
+                if bar.disable:
+                    return
+                bar.update(round(engine.time - start, 6) - bar.n)
+                speed = node_steps / max(clock.perf_counter() - began, 1e-9)
+                bar.set_postfix_str(
+                    f"t = {engine.time:.1f} / {self.final_time:g}, {engine.cell_count} cells, "
+                    f"{speed:.3g} node-steps/s",
+                    refresh=False,
+                )
+
+            yield update
+
+    # --- events --------------------------------------------------------------------------
+
+    def observe(self) -> None:
+        self.observations.append(self.sim.observe())
+
+    def snapshot(self) -> None:
+        if self.trajectory is None:
+            return
+        sim = self.sim
+        self.trajectory.append(sim.state(), sim.degradation_scales(), sim.step)
+        self.frames += 1
+
+    def checkpoint(self) -> None:
+        """Flush GSD, rewrite observables.nc, write the checkpoint, update status.json."""
+        if self.trajectory is not None:
+            self.trajectory.flush()
+        observables.write_observables(self.dataset(), self.out / OBSERVABLES_FILE)
+        self.sim.save_checkpoint(self.out / CHECKPOINT_FILE)
+        self.checkpoint_step = self.sim.step
+        self.checkpoint_time = self.sim.time
+        self.checkpointed = True
+        finished = self.steps_to(self.final_time) == 0
+        self.write_status("finished" if finished else "running")
+
+    def dataset(self) -> xr.Dataset:
+        if not self.observations:
+            assert self.kept is not None
+            ds = self.kept.copy()
+            ds.attrs.update(
+                config=self.config.to_toml(),
+                turnover_version=__version__,
+                git_commit=git_commit(),
+            )
+            return ds
+        new = observables.observations_to_dataset(
+            self.observations, self.config, seed=self.seed, created=self.created
+        )
+        if self.kept is None:
+            return new
+        return observables.append_observations(self.kept, new)
+
+    def observation_count(self) -> int:
+        kept = 0 if self.kept is None else self.kept.sizes["time"]
+        return kept + len(self.observations)
+
+    def write_status(self, state: str, **extra: Any) -> None:
+        status = {
+            "format": STATUS_FORMAT,
+            "state": state,
+            "time": self.checkpoint_time,
+            "step": self.checkpoint_step,
+            "start_time": self.start_time,
+            "final_time": self.final_time,
+            "seed": self.seed,
+            "observations": self.observation_count(),
+            "frames": self.frames,
+            "turnover_version": __version__,
+            "git_commit": git_commit(),
+            "updated": now(),
+            "host": socket.gethostname(),
+            "pid": os.getpid(),
+            **extra,
+        }
+        text = json.dumps(status, indent=2) + "\n"
+        atomic_write(self.out / STATUS_FILE, text.encode())
+
+
+_NEVER = 2**62
+
+
+def _effective_config(config: Config, seed: int, final_time: float | None) -> Config:
+    """The config as run: its final time, and its seed where TOML can hold it."""
+    values: dict[str, Any] = {}
+    if final_time is not None:
+        values["run.final_time"] = float(final_time)
+    if seed < _TOML_SEED_LIMIT:
+        values["run.seed"] = seed
+    return config.with_values(values) if values else config
+
+
+def _read_status(out: Path) -> dict[str, Any] | None:
+    """status.json of a run directory, or None if there is none."""
+    path = out / STATUS_FILE
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        return None
+    except OSError as e:
+        raise RunDirectoryError(f"{path}: cannot be read ({e.strerror})") from None
+    try:
+        status = json.loads(text)
+    except json.JSONDecodeError:
+        status = None
+    if not isinstance(status, dict) or status.get("format") != STATUS_FORMAT:
+        raise RunDirectoryError(f"{out}: not a turnover run directory ({path} is not ours)")
+    return status
+
+
+def _check_resumable(out: Path, config: Config, status: dict[str, Any], seed: int | None) -> int:
+    """The run's seed, after checking that `config` and `seed` are those of the run."""
+    path = out / CONFIG_FILE
+    try:
+        stored = Config.from_toml(path)
+    except ConfigError as e:
+        raise RunDirectoryError(f"{path}: cannot be read to resume the run ({e})") from None
+    differing = config_differences(stored, config) - RESUME_FREE_KEYS
+    if differing:
+        raise RunDirectoryError(
+            f"{out}: the config differs from the run's {CONFIG_FILE} in "
+            f"{', '.join(sorted(differing))}; resume with the run's own config or start a "
+            "new run in another directory"
+        )
+    run_seed = int(status["seed"])
+    if seed is not None and _seed(config, seed) != run_seed:
+        raise RunDirectoryError(
+            f"{out}: holds the run with seed {run_seed}, not {seed}; resume without a seed "
+            "or start a new run in another directory"
+        )
+    return run_seed
+
+
+def config_differences(a: Config, b: Config) -> set[str]:
+    """Dotted keys (``model.growth_rate``, ``clones.1.degradation_factor``) whose values
+    differ between two configs, including keys present in only one."""
+    fa, fb = dict(_flatten(a.to_dict())), dict(_flatten(b.to_dict()))
+    return {k for k in fa.keys() | fb.keys() if fa.get(k, _MISSING) != fb.get(k, _MISSING)}
+
+
+_MISSING = object()
+
+
+def _flatten(value: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _flatten(v, f"{prefix}{k}.")
+    elif isinstance(value, list) and any(isinstance(v, dict) for v in value):
+        for k, v in enumerate(value):
+            yield from _flatten(v, f"{prefix}{k}.")
+    else:
+        yield prefix[:-1], value
+
+
+def _refuse_if_in_use(out: Path, status: dict[str, Any]) -> None:
+    """Two processes must not write one run directory: refuse one that a live process on
+    this host has marked as running."""
+    pid = status.get("pid")
+    if status.get("state") != "running" or status.get("host") != socket.gethostname():
+        return
+    if not isinstance(pid, int) or pid == os.getpid() or pid <= 0:
+        return
+    if not _process_alive(pid):
+        return
+    raise RunDirectoryError(
+        f"{out}: in use by a running turnover process (pid {pid}); stop it first"
+    )
+
+
+def _process_alive(pid: int) -> bool:
+    """Whether process `pid` exists and has not exited (a killed process may linger as a
+    zombie until its parent reaps it)."""
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        pass  # exists, owned by another user
+    try:
+        stat = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return True  # no /proc: trust kill(0)
+    return stat.rsplit(")", 1)[-1].split()[0] not in ("Z", "X")
+
+
+def _non_empty(out: Path) -> bool:
+    return out.is_dir() and any(out.iterdir())
+
+
+def _remove_run_files(out: Path) -> None:
+    # the checkpoint first and status.json last: a kill in between leaves a run directory
+    # without a checkpoint, which --resume starts again
+    for name in (CHECKPOINT_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, CONFIG_FILE, STATUS_FILE):
+        (out / name).unlink(missing_ok=True)
+    _remove_temporaries(out)
+
+
+def _remove_temporaries(out: Path) -> None:
+    """Temporary files of atomic writes that a killed process left behind."""
+    for name in RUN_FILES:
+        for tmp in out.glob(f".{name}.*.tmp"):
+            tmp.unlink(missing_ok=True)
+
+
+# --- turnover info -------------------------------------------------------------------------
+
+
+def describe(out: str | os.PathLike[str]) -> dict[str, Any]:
+    """What a run directory holds: its status, config, the number of observations and
+    frames, and the files with their sizes (bytes). Raises RunDirectoryError for a
+    directory that is not a run directory."""
+    out = Path(out)
+    if not out.is_dir():
+        raise RunDirectoryError(f"{out}: no such directory")
+    status = _read_status(out)
+    if status is None:
+        raise RunDirectoryError(f"{out}: not a turnover run directory (no {STATUS_FILE})")
+    config = Config.from_toml(out / CONFIG_FILE)
+    info: dict[str, Any] = {"status": status, "config": config, "files": {}}
+    for name in RUN_FILES:
+        path = out / name
+        if path.exists():
+            info["files"][name] = path.stat().st_size
+    info["observations"] = None
+    info["frames"] = None
+    info["problems"] = []
+    if (out / OBSERVABLES_FILE).exists():
+        try:
+            with xr.open_dataset(out / OBSERVABLES_FILE, engine=observables.ENGINE) as ds:
+                info["observations"] = ds.sizes["time"]
+                if ds.sizes["time"]:
+                    info["observed_times"] = (float(ds.time[0]), float(ds.time[-1]))
+        except (OSError, ValueError) as e:
+            info["problems"].append(f"{OBSERVABLES_FILE} cannot be read ({e})")
+    if (out / TRAJECTORY_FILE).exists():
+        try:
+            info["frames"] = trajectory.frame_count(out / TRAJECTORY_FILE)
+        except (OSError, RuntimeError) as e:
+            info["problems"].append(f"{TRAJECTORY_FILE} cannot be read ({e})")
+    info["in_use"] = False
+    if status.get("state") == "running":
+        try:
+            _refuse_if_in_use(out, status)
+        except RunDirectoryError:
+            info["in_use"] = True
+    return info
+
+
+__all__ = ["RunDirectoryError", "config_differences", "describe", "run"]

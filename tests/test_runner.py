@@ -1,0 +1,305 @@
+"""turnover.run: the run directory, the observation grid, refusals, and resume after a kill
+giving the same values as an uninterrupted run (issue 3, Files)."""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import gsd.hoomd
+import numpy as np
+import pytest
+
+import turnover
+from conftest import TINY_TOML, assert_datasets_equal, assert_trajectories_equal
+from turnover import Config, RunDirectoryError, read_frame
+from turnover.io.observables import read_observables
+from turnover.io.trajectory import frame_steps
+
+FILES = {"config.toml", "observables.nc", "trajectory.gsd", "checkpoint.ckpt", "status.json"}
+
+
+@pytest.fixture(scope="module")
+def tiny_toml(tmp_path_factory) -> Path:
+    path = tmp_path_factory.mktemp("config") / "tiny.toml"
+    path.write_text(TINY_TOML)
+    return path
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory, tiny_toml) -> Path:
+    """The tiny run, uninterrupted."""
+    out = tmp_path_factory.mktemp("reference") / "run"
+    assert turnover.run(tiny_toml, out, progress=False) == out
+    return out
+
+
+def assert_runs_equal(a: Path, b: Path) -> None:
+    assert_datasets_equal(
+        read_observables(a / "observables.nc"), read_observables(b / "observables.nc")
+    )
+    assert_trajectories_equal(a / "trajectory.gsd", b / "trajectory.gsd")
+    assert Config.from_toml(a / "config.toml") == Config.from_toml(b / "config.toml")
+    status = json.loads((b / "status.json").read_text())
+    assert status["state"] == "finished"
+    assert status == {**json.loads((a / "status.json").read_text()), **_volatile(status)}
+
+
+def _volatile(status: dict) -> dict:
+    return {k: status[k] for k in ("updated", "pid", "host")}
+
+
+def test_run_directory_layout(reference):
+    assert {p.name for p in reference.iterdir()} == FILES
+    cfg = Config.from_toml(reference / "config.toml")
+    assert cfg == Config.from_toml_text(TINY_TOML)
+    status = json.loads((reference / "status.json").read_text())
+    assert status["format"] == "turnover-run"
+    assert status["state"] == "finished"
+    assert status["time"] == pytest.approx(10.0)
+    assert status["step"] == 20000
+    assert status["start_time"] == -10.0
+    assert status["final_time"] == 10.0
+    assert status["seed"] == 4
+    assert status["observations"] == 21
+    assert status["frames"] == 11
+    assert status["turnover_version"] == turnover.__version__
+    sim = turnover.Simulation.load_checkpoint(reference / "checkpoint.ckpt")
+    assert sim.step == 20000
+    assert sim.seed == 4
+
+
+def test_observations_and_frames_lie_on_the_grid(reference):
+    """t = k every from the fill at t = -10 (t < 0 included), frames every 2."""
+    ds = read_observables(reference / "observables.nc")
+    np.testing.assert_allclose(ds.time, np.arange(-10.0, 10.1, 1.0), atol=1e-9)
+    np.testing.assert_array_equal(ds.step, np.arange(0, 20001, 1000))
+    np.testing.assert_array_equal(
+        frame_steps(reference / "trajectory.gsd"), np.arange(0, 20001, 2000)
+    )
+    assert ds.attrs["seed"] == 4
+    assert Config.from_toml_text(ds.attrs["config"]) == Config.from_toml(reference / "config.toml")
+
+
+def test_counts_in_the_file_equal_the_cells_of_the_frames(reference):
+    ds = read_observables(reference / "observables.nc")
+    with gsd.hoomd.open(reference / "trajectory.gsd") as traj:
+        count = len(traj)
+    for i in range(count):
+        st = read_frame(reference / "trajectory.gsd", i)
+        at = ds.sel(time=st.time)
+        np.testing.assert_array_equal(at.count_alive, np.bincount(st.clone[st.alive], minlength=2))
+        np.testing.assert_array_equal(at.count_dead, np.bincount(st.clone[~st.alive], minlength=2))
+        assert int(at.count_total.sum()) == len(st)
+
+
+def test_an_existing_directory_is_refused_and_overwrite_reruns_identically(
+    tmp_path, tiny_toml, reference, capsys, monkeypatch
+):
+    out = tmp_path / "run"
+    out.mkdir()
+    (out / "notes.txt").write_text("keep")
+    with pytest.raises(RunDirectoryError, match=r"not empty.*--overwrite"):
+        turnover.run(tiny_toml, out)
+    assert [p.name for p in out.iterdir()] == ["notes.txt"]
+    shutil.copytree(reference, out, dirs_exist_ok=True)
+    (out / "observables.nc").write_bytes(b"junk")
+    with pytest.raises(RunDirectoryError, match="not empty"):
+        turnover.run(tiny_toml, out)
+    # overwrite replaces the run files (and leaves others); the progress bar shows
+    monkeypatch.setattr(turnover.runner, "PROGRESS_DELAY", 0.0)
+    turnover.run(tiny_toml, out, overwrite=True, progress=True)
+    assert "cells" in capsys.readouterr().err
+    assert (out / "notes.txt").read_text() == "keep"
+    assert_runs_equal(reference, out)
+    # a config that cannot start deletes nothing
+    crowded = Config.from_toml(tiny_toml).with_values({"init.density": 0.9})
+    with pytest.raises(turnover.ConfigError, match=r"init\.density"):
+        turnover.run(crowded, out, overwrite=True)
+    assert_runs_equal(reference, out)
+
+
+def test_resume_refuses_another_config_seed_or_directory(tmp_path, tiny_toml, reference):
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    other = Config.from_toml(tiny_toml).with_values(
+        {"model.growth_rate": 0.2, "clones.1.degradation_factor": 5.0, "threads": 2}
+    )
+    with pytest.raises(RunDirectoryError) as e:
+        turnover.run(other, out, resume=True)
+    assert "clones.1.degradation_factor, model.growth_rate;" in str(e.value)
+    assert "threads" not in str(e.value)  # the thread count may differ
+    with pytest.raises(RunDirectoryError, match="seed 4, not 5"):
+        turnover.run(tiny_toml, out, seed=5, resume=True)
+    with pytest.raises(RunDirectoryError, match="before the time the run has reached"):
+        turnover.run(tiny_toml, out, resume=True, final_time=5.0)
+    with pytest.raises(turnover.ConfigError, match="exclude each other"):
+        turnover.run(tiny_toml, out, resume=True, overwrite=True)
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    (out / "trajectory.gsd").write_bytes(before["trajectory.gsd"][:1000])  # damaged
+    with pytest.raises(RunDirectoryError, match=r"trajectory.gsd: cannot be read"):
+        turnover.run(tiny_toml, out, resume=True, final_time=12.0)
+    foreign = tmp_path / "foreign"
+    foreign.mkdir()
+    (foreign / "data.csv").write_text("1,2\n")
+    with pytest.raises(RunDirectoryError, match="not a turnover run directory"):
+        turnover.run(tiny_toml, foreign, resume=True)
+    (foreign / "status.json").write_text('{"state": "finished"}')
+    with pytest.raises(RunDirectoryError, match="not a turnover run directory"):
+        turnover.run(tiny_toml, foreign, resume=True)
+
+
+def test_resume_of_a_finished_run_changes_nothing(tmp_path, reference):
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    turnover.run(None, out, resume=True, progress=False)  # config None: the run's own
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+
+
+def test_resume_drops_what_is_newer_than_the_checkpoint(tmp_path, tiny_toml, reference):
+    """A kill after the GSD flush and the observables rewrite, before the checkpoint: the
+    files hold more than the checkpoint; resume drops it and recomputes it identically."""
+    early = tmp_path / "early"
+    turnover.run(tiny_toml, early, final_time=-2.0, progress=False)
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    shutil.copy(early / "checkpoint.ckpt", out / "checkpoint.ckpt")
+    status = json.loads((out / "status.json").read_text())
+    (out / "status.json").write_text(json.dumps({**status, "state": "running", "pid": -1}))
+    (out / ".observables.nc.abc.tmp").write_bytes(b"partial")  # a write cut short
+    turnover.run(tiny_toml, out, resume=True, progress=False)
+    assert {p.name for p in out.iterdir()} == FILES
+    assert_runs_equal(reference, out)
+
+
+def test_extending_a_finished_run_equals_running_to_the_later_time(tmp_path, tiny_toml, reference):
+    longer = tmp_path / "longer"
+    turnover.run(tiny_toml, longer, final_time=13.0, progress=False)
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    turnover.run(tiny_toml, out, resume=True, final_time=13.0, progress=False)
+    assert Config.from_toml(out / "config.toml").run["final_time"] == 13.0
+    assert_runs_equal(longer, out)
+    assert read_observables(out / "observables.nc").sizes["time"] == 24
+
+
+def test_interrupt_then_resume_equals_an_uninterrupted_run(
+    tmp_path, tiny_toml, reference, monkeypatch
+):
+    calls = 0
+    observe = turnover.Simulation.observe
+
+    def interrupt_at_the_ninth(self):
+        nonlocal calls
+        calls += 1
+        if calls == 9:
+            raise KeyboardInterrupt
+        return observe(self)
+
+    out = tmp_path / "run"
+    monkeypatch.setattr(turnover.Simulation, "observe", interrupt_at_the_ninth)
+    with pytest.raises(KeyboardInterrupt):
+        turnover.run(tiny_toml, out, progress=False)
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "interrupted"
+    assert status["time"] == pytest.approx(-4.0)  # the last checkpoint
+    monkeypatch.setattr(turnover.Simulation, "observe", observe)
+    turnover.run(tiny_toml, out, resume=True, progress=False)
+    assert_runs_equal(reference, out)
+
+
+def test_a_disk_run_writes_annuli_and_a_centred_box(tmp_path):
+    cfg = Config(
+        geometry={"kind": "disk", "radius": 5.0},
+        clones=[{"name": "H", "degradation_factor": 2.0}],
+        run={"equilibration_time": 4.0, "final_time": 0.0},
+        observe={"every": 2.0, "snapshot_every": 4.0, "annulus_count": 4},
+    )
+    out = turnover.run(cfg, tmp_path / "disk", progress=False)
+    ds = read_observables(out / "observables.nc")
+    assert dict(ds.sizes) == {"time": 3, "clone": 1, "i": 2, "j": 2, "annulus": 4, "region": 2}
+    assert list(ds.region.values) == ["bulk", "wall"]
+    with gsd.hoomd.open(out / "trajectory.gsd") as traj:
+        assert len(traj) == 2
+        np.testing.assert_array_equal(traj[0].configuration.box, [14.0, 14.0, 0, 0, 0, 0])
+
+
+def start_killable(tiny_toml: Path, out: Path) -> subprocess.Popen:
+    return subprocess.Popen(
+        [sys.executable, "-m", "turnover", "run", str(tiny_toml), "--out", str(out), "--quiet"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
+
+
+def kill(process: subprocess.Popen) -> None:
+    process.send_signal(signal.SIGKILL)
+    process.wait(timeout=30)
+
+
+def test_sigkill_then_resume_gives_the_files_of_an_uninterrupted_run(
+    tmp_path, tiny_toml, reference
+):
+    out = tmp_path / "run"
+    process = start_killable(tiny_toml, out)
+    deadline = time.monotonic() + 60
+    status = {}
+    while time.monotonic() < deadline:  # until two checkpoints past the start
+        try:
+            status = json.loads((out / "status.json").read_text())
+        except (FileNotFoundError, json.JSONDecodeError):
+            status = {}
+        if (status.get("time") or -99) >= -4.0 or process.poll() is not None:
+            break
+        time.sleep(0.005)
+    time.sleep(0.05)
+    assert process.poll() is None, "the run ended before it could be killed"
+    kill(process)
+    assert process.returncode == -signal.SIGKILL
+    # what the killed run left is readable
+    killed = json.loads((out / "status.json").read_text())
+    assert killed["state"] == "running"
+    assert killed["time"] < 10.0
+    kept = read_observables(out / "observables.nc")
+    assert kept.step.values[-1] >= killed["step"]
+    assert frame_steps(out / "trajectory.gsd")[-1] >= 0
+    turnover.run(None, out, resume=True, progress=False)
+    assert_runs_equal(reference, out)
+
+
+@pytest.mark.slow
+def test_sigkill_at_twenty_random_moments(tmp_path, tiny_toml, reference):
+    rng = random.Random(3)
+    for k in range(20):
+        out = tmp_path / f"run{k}"
+        process = start_killable(tiny_toml, out)
+        time.sleep(rng.uniform(0.2, 2.0))
+        kill(process)
+        turnover.run(tiny_toml, out, resume=True, progress=False)
+        assert_runs_equal(reference, out)
+    assert not any(p.name.startswith(".") for d in tmp_path.iterdir() for p in d.iterdir())
+
+
+def test_concurrent_resume_is_refused(tmp_path, reference):
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    status = json.loads((out / "status.json").read_text())
+    sleeper = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(30)"])
+    try:
+        status.update(state="running", pid=sleeper.pid)
+        (out / "status.json").write_text(json.dumps(status))
+        with pytest.raises(RunDirectoryError, match=f"pid {sleeper.pid}"):
+            turnover.run(None, out, resume=True)
+    finally:
+        sleeper.kill()
+        sleeper.wait()
+    assert os.path.exists(out / "checkpoint.ckpt")
