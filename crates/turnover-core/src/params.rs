@@ -212,11 +212,14 @@ pub struct RunParams {
     pub equilibration_time: f64,
     /// t_f [SEED, 5000].
     pub final_time: f64,
+    /// A population larger than this stops the run with an error (a runaway population would
+    /// otherwise exhaust memory).
+    pub max_cells: u64,
 }
 
 impl Default for RunParams {
     fn default() -> Self {
-        RunParams { seed: 1, equilibration_time: 1000.0, final_time: 5000.0 }
+        RunParams { seed: 1, equilibration_time: 1000.0, final_time: 5000.0, max_cells: 10_000_000 }
     }
 }
 
@@ -396,6 +399,9 @@ impl Config {
                 self.run.final_time,
                 "must be >= -run.equilibration_time (the start time)",
             ));
+        }
+        if self.run.max_cells == 0 {
+            return Err(ConfigError::new("run.max_cells", "must be >= 1"));
         }
         positive("neighbors.skin", self.neighbors.skin)?;
         let o = &self.observe;

@@ -306,6 +306,17 @@ impl Simulation {
         self.step += 1;
         if changed {
             self.work.neighbors.invalidate();
+            let limit = self.config.run.max_cells;
+            if self.cells.len() as u64 > limit {
+                return Err(SimulationError(format!(
+                    "step {} (t = {:.6}): {} cells exceed run.max_cells = {limit}; the population is growing without \
+                     bound. Likely cause: growth not stalled by pressure (check model.stall_force, growth_steepness, \
+                     hertz_stiffness) or a domain larger than intended; raise run.max_cells if this size is wanted.",
+                    self.step,
+                    self.time(),
+                    self.cells.len()
+                )));
+            }
         }
         Ok(())
     }

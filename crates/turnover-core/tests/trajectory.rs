@@ -204,3 +204,15 @@ fn restart_from_state_keeps_the_death_rate() {
     assert!(n > 150.0);
     assert!((survivors as f64 - n * p).abs() < 4.0 * sigma, "{survivors} of {n} survived, expected {}", n * p);
 }
+
+#[test]
+fn runaway_population_is_stopped_with_a_clear_error() {
+    let mut cfg = config(GeometryKind::Periodic2d, 10.0, &[0.0]);
+    cfg.run.max_cells = 30;
+    cfg.run.equilibration_time = 0.0;
+    cfg.model.growth_rate = 2.0;
+    let mut sim = Simulation::new(cfg, 1).unwrap();
+    let err = sim.advance(20_000).unwrap_err().to_string();
+    assert!(err.contains("run.max_cells = 30") && err.contains("step "), "{err}");
+    assert!(sim.cells().len() > 30);
+}
