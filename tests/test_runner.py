@@ -303,3 +303,40 @@ def test_concurrent_resume_is_refused(tmp_path, reference):
         sleeper.kill()
         sleeper.wait()
     assert os.path.exists(out / "checkpoint.ckpt")
+
+
+def test_a_blow_up_saves_the_failing_state_and_says_where(tmp_path):
+    import turnover
+    from turnover import SimulationError
+
+    cfg = turnover.Config(
+        geometry={"kind": "periodic-2d", "size": [6.0, 6.0]},
+        clones=[{"name": "A", "degradation_factor": 0.0}],
+        dt=0.1,  # far too large: the first crowded step moves nodes by more than a radius
+        init={"density": 0.3},
+        run={"equilibration_time": 0.0, "final_time": 200.0},
+        model={"growth_rate": 1.0},
+    )
+    with pytest.raises(SimulationError, match=r"failure\.ckpt") as e:
+        turnover.run(cfg, tmp_path / "run", progress=False)
+    assert "dt = 0.1" in str(e.value)
+    failed = turnover.Simulation.load_checkpoint(tmp_path / "run" / "failure.ckpt")
+    assert failed.time > 0.0
+    status = json.loads((tmp_path / "run" / "status.json").read_text())
+    assert status["state"] == "failed"
+    assert status["failure_state"] == "failure.ckpt"
+
+
+def test_extinction_is_reported_once(tmp_path):
+    import turnover
+
+    cfg = turnover.Config(
+        geometry={"kind": "periodic-1d", "length": 20.0},
+        clones=[{"name": "A", "degradation_factor": 0.0}],
+        model={"growth_rate": 0.0, "death_rate": 2.0},
+        run={"equilibration_time": 0.0, "final_time": 10.0},
+        observe={"every": 1.0},
+    )
+    with pytest.warns(turnover.PopulationWarning, match="died out") as record:
+        turnover.run(cfg, tmp_path / "run", progress=False)
+    assert len([w for w in record if issubclass(w.category, turnover.PopulationWarning)]) == 1

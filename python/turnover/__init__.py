@@ -31,13 +31,14 @@ from turnover.state import Forces, State
 
 if TYPE_CHECKING:
     from turnover.io.trajectory import read_frame
-    from turnover.runner import RunDirectoryError, run
+    from turnover.runner import PopulationWarning, RunDirectoryError, run
 
 #: Names imported on first use: the run workflow needs xarray and gsd, which take longer to
 #: import than the rest of the package (`turnover --version` should not wait for them).
 _LAZY = {
     "run": "turnover.runner",
     "RunDirectoryError": "turnover.runner",
+    "PopulationWarning": "turnover.runner",
     "read_frame": "turnover.io.trajectory",
 }
 
@@ -56,6 +57,7 @@ __all__ = [
     "Config",
     "ConfigError",
     "Forces",
+    "PopulationWarning",
     "RunDirectoryError",
     "Simulation",
     "SimulationError",

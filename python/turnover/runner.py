@@ -29,6 +29,7 @@ import math
 import os
 import socket
 import time as clock
+import warnings
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -49,7 +50,16 @@ OBSERVABLES_FILE = "observables.nc"
 TRAJECTORY_FILE = "trajectory.gsd"
 CHECKPOINT_FILE = "checkpoint.ckpt"
 STATUS_FILE = "status.json"
-RUN_FILES = (CONFIG_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, CHECKPOINT_FILE, STATUS_FILE)
+#: The state at a blow-up, for inspection (`Simulation.load_checkpoint`); not resumed from.
+FAILURE_FILE = "failure.ckpt"
+RUN_FILES = (
+    CONFIG_FILE,
+    OBSERVABLES_FILE,
+    TRAJECTORY_FILE,
+    CHECKPOINT_FILE,
+    STATUS_FILE,
+    FAILURE_FILE,
+)
 #: ``format`` entry of status.json that marks a turnover run directory.
 STATUS_FORMAT = "turnover-run"
 #: Config entries that may differ between a run directory and the config that resumes it:
@@ -61,6 +71,10 @@ CHUNK_TIME = 1.0
 #: The progress bar appears only for runs that last longer than this (seconds).
 PROGRESS_DELAY = 3.0
 _TOML_SEED_LIMIT = 2**63
+
+
+class PopulationWarning(RuntimeWarning):
+    """The population of a run died out (no alive cell left)."""
 
 
 class RunDirectoryError(ConfigError):
@@ -179,6 +193,7 @@ class _Job:
         self.snapshot_every = float(config.observe["snapshot_every"])
         self.checkpoint_every = float(config.observe["checkpoint_every"])
         self.trajectory: trajectory.TrajectoryWriter | None = None
+        self.extinct = False
 
     @classmethod
     def fresh(cls, out: Path, config: Config, seed: int | None, final_time: float | None) -> _Job:
@@ -291,8 +306,13 @@ class _Job:
             if not self.checkpointed or self.checkpoint_step != engine.step:
                 self.checkpoint()
         except SimulationError as e:
-            self.write_status("failed", error=str(e))
-            raise
+            failure = self.out / FAILURE_FILE
+            self.sim.save_checkpoint(failure)
+            self.write_status("failed", error=str(e), failure_state=FAILURE_FILE)
+            raise SimulationError(
+                f"{e} The state at the failure is saved in {failure} "
+                "(turnover.Simulation.load_checkpoint); the last checkpoint stays resumable."
+            ) from None
         except KeyboardInterrupt:
             self.write_status("interrupted")
             raise
@@ -363,7 +383,18 @@ class _Job:
     # --- events --------------------------------------------------------------------------
 
     def observe(self) -> None:
-        self.observations.append(self.sim.observe())
+        o = self.sim.observe()
+        if not self.extinct and int(o["alive"].sum()) == 0:
+            self.extinct = True
+            warnings.warn(
+                f"{self.out}: the population died out at t = {o['time']:g} (step {o['step']}): "
+                "no alive cell is left, so nothing can grow again. Likely cause: growth too slow "
+                "for the death rate (model.growth_rate * G(F) < model.death_rate / ln 2), or "
+                "a very small domain. The run continues to its final time.",
+                PopulationWarning,
+                stacklevel=2,
+            )
+        self.observations.append(o)
 
     def snapshot(self) -> None:
         if self.trajectory is None:
