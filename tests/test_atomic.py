@@ -39,3 +39,24 @@ def test_relative_path_in_the_working_directory(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     atomic_write("plain.txt", b"x")
     assert (tmp_path / "plain.txt").read_bytes() == b"x"
+
+
+def test_a_full_disk_leaves_the_previous_file_and_says_so(tmp_path, monkeypatch):
+    import errno
+    from pathlib import Path
+
+    from turnover._atomic import atomic_write
+
+    target = tmp_path / "observables.nc"
+    target.write_bytes(b"previous")
+
+    def full(self, data):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(Path, "write_bytes", full)
+    with pytest.raises(OSError, match="disk is full") as e:
+        atomic_write(target, b"new contents")
+    assert "left as it was" in str(e.value)
+    monkeypatch.undo()
+    assert target.read_bytes() == b"previous"
+    assert [p.name for p in tmp_path.iterdir()] == ["observables.nc"]  # no temp file left

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import errno
 import os
 import tempfile
 from collections.abc import Iterator
@@ -15,26 +16,9 @@ def atomic_write(path: str | os.PathLike[str], data: bytes) -> Path:
     The bytes go to a temporary file in the same directory, are fsynced, and the file is renamed
     over `path` with `os.replace`; the directory is fsynced too, so the rename survives a crash.
     """
-    path = Path(path)
-    directory = path.parent if str(path.parent) else Path(".")
-    try:
-        mode = path.stat().st_mode & 0o777
-    except FileNotFoundError:
-        mode = 0o644  # mkstemp's 0o600 would make outputs private to the writer
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            os.fchmod(f.fileno(), mode)
-            f.write(data)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        raise
-    _fsync_dir(directory)
-    return path
+    with atomic_path(path) as tmp:
+        tmp.write_bytes(data)
+    return Path(path)
 
 
 @contextlib.contextmanager
@@ -43,14 +27,14 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
 
     The body writes the file at the yielded path; on normal exit it is fsynced and renamed
     over `path` (a reader sees the old file or the whole new one), on an exception it is
-    removed and `path` is left as it was.
+    removed and `path` is left as it was. A full disk raises an OSError that says so.
     """
     path = Path(path)
     directory = path.parent if str(path.parent) else Path(".")
     try:
         mode = path.stat().st_mode & 0o777
     except FileNotFoundError:
-        mode = 0o644
+        mode = 0o644  # mkstemp's 0o600 would make outputs private to the writer
     fd, tmp = tempfile.mkstemp(dir=directory, prefix=f".{path.name}.", suffix=".tmp")
     os.close(fd)
     try:
@@ -62,9 +46,14 @@ def atomic_path(path: str | os.PathLike[str]) -> Iterator[Path]:
         finally:
             os.close(fd)
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as e:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)
+        if isinstance(e, OSError) and e.errno in (errno.ENOSPC, errno.EDQUOT):
+            kept = "is left as it was" if path.exists() else "was not written"
+            raise OSError(
+                e.errno, f"{path}: the disk is full ({e.strerror}); the file {kept}"
+            ) from e
         raise
     _fsync_dir(directory)
 
