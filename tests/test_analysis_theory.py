@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import turnover
+from spec_values import ACTIVE_FRACTION, HALF_DIGIT, HALF_MILLI, K_DEG, S_HALF, TIME_TO_THRESHOLD, E
 from turnover.analysis import (
     active_density,
     active_fraction,
@@ -15,17 +16,6 @@ from turnover.analysis import (
     degradation_scale,
     generations,
 )
-
-# model-spec 11: E, k_deg corrected, 1/k_deg, rho_h / rho~_t, corrected S(E, 1/2).
-E = np.array([-20.0, -10.0, -5.0, -2.0, 0.0, 2.0, 5.0, 10.0, 20.0])
-K_DEG = np.array([0.10053, 0.10106, 0.10214, 0.10474, 0.11111, 0.13280, 0.22285, 0.43437, 0.86859])
-TIME_TO_THRESHOLD = np.array([9.947, 9.895, 9.791, 9.548, 9.000, 7.530, 4.487, 2.302, 1.151])
-ACTIVE_FRACTION = np.array(
-    [0.90953, 0.90996, 0.91082, 0.91284, 0.91743, 0.92997, 0.95705, 0.97750, 0.98862]
-)
-S_HALF = np.array([0.99995, 0.99331, 0.92414, 0.73106, 0.50000, 0.26894, 0.07586, 0.00669, 0.00005])
-HALF_DIGIT = 0.5e-5 + 1e-12  # the table is rounded to 5 decimals
-HALF_MILLI = 0.5e-3 + 1e-12  # the 1/k_deg column is rounded to 3
 
 
 def test_spec_table_vectorised():

@@ -8,25 +8,13 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
+from spec_values import HALF_DIGIT, K_DEATH, TABLE
 from turnover import degradation_rate, degradation_scale, growth_regulation, node_weight
 
-# Spec section 11: E, k_deg corrected, rho_h / rho_t = 1/(1 + k_death/k_deg), S(E, 1/2).
-TABLE = [
-    (-20.0, 0.10053, 0.90953, 0.99995),
-    (-10.0, 0.10106, 0.90996, 0.99331),
-    (-5.0, 0.10214, 0.91082, 0.92414),
-    (-2.0, 0.10474, 0.91284, 0.73106),
-    (0.0, 0.11111, 0.91743, 0.50000),
-    (2.0, 0.13280, 0.92997, 0.26894),
-    (5.0, 0.22285, 0.95705, 0.07586),
-    (10.0, 0.43437, 0.97750, 0.00669),
-    (20.0, 0.86859, 0.98862, 0.00005),
-]
-HALF_DIGIT = 0.5e-5 + 1e-12  # the table's values are rounded to 5 decimals
-K_DEATH = 0.01
+ROWS = [(row[0], row[1], row[3], row[4]) for row in TABLE.tolist()]
 
 
-@pytest.mark.parametrize(("e", "k_deg", "active_fraction", "s_half"), TABLE)
+@pytest.mark.parametrize(("e", "k_deg", "active_fraction", "s_half"), ROWS)
 def test_spec_table(e, k_deg, active_fraction, s_half):
     assert degradation_rate(e) == pytest.approx(k_deg, abs=HALF_DIGIT)
     assert 1.0 / (1.0 + K_DEATH / degradation_rate(e)) == pytest.approx(
@@ -35,7 +23,7 @@ def test_spec_table(e, k_deg, active_fraction, s_half):
     assert degradation_scale(e, 0.5) == pytest.approx(s_half, abs=HALF_DIGIT)
 
 
-@pytest.mark.parametrize("e", [row[0] for row in TABLE] + [1e-6, -1e-6, 100.0, -100.0])
+@pytest.mark.parametrize("e", [row[0] for row in ROWS] + [1e-6, -1e-6, 100.0, -100.0])
 def test_degradation_scale_end_points_and_threshold(e):
     """S(E, 0) = 1, S(E, 1) = 0, and S = 0.1 at g_0.1 = 1/(k_deg T_deg) (spec Q1, 6.2)."""
     assert degradation_scale(e, 0.0) == 1.0
