@@ -2,7 +2,7 @@
 //! regulation G(F), degradation scale S(E, g_deg) and effective degradation rate k_deg(E),
 //! with the two errata of the paper corrected (spec 6.2, 6.3).
 
-/// Node weight ("softness factor") w(g) = w0 + (1 - w0) g, spec 3.2 [PROPOSED]. With w0 = 1/2 a
+/// Node weight ("softness factor") w(g) = w0 + (1 - w0) g, spec 3.2 \[PROPOSED\]. With w0 = 1/2 a
 /// dividing cell's neighbours and its two daughters feel continuous forces (spec Q4).
 #[inline]
 pub fn node_weight(g: f64, weight_at_birth: f64) -> f64 {

@@ -1,6 +1,6 @@
 //! Configuration: every parameter with its default (the one place defaults live) and its
 //! validation. Names follow the "Names" table of `docs/model-spec.md`; sources are given per
-//! field as [SEED] (paper), [INFERRED], [INPARTS] or [PROPOSED] (a documented choice).
+//! field as \[SEED\] (paper), \[INFERRED\], \[INPARTS\] or \[PROPOSED\] (a documented choice).
 
 use std::collections::BTreeMap;
 
@@ -12,12 +12,12 @@ use crate::error::ConfigError;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
-    /// Time step dt of the explicit Euler integrator [INPARTS default of `evolve!`].
+    /// Time step dt of the explicit Euler integrator \[INPARTS default of `evolve!`\].
     pub dt: f64,
     /// Worker threads for the force and move loops; 0 = all cores. Never changes results.
     pub threads: usize,
     pub geometry: Geometry,
-    /// The clones; a clone is defined by its degradation factor E alone [SEED].
+    /// The clones; a clone is defined by its degradation factor E alone \[SEED\].
     pub clones: Vec<CloneSpec>,
     pub model: ModelParams,
     pub init: InitParams,
@@ -45,13 +45,13 @@ impl Default for Config {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum GeometryKind {
-    /// Ring of length `length` (default 1000) [SEED].
+    /// Ring of length `length` (default 1000) \[SEED\].
     #[serde(rename = "periodic-1d")]
     Periodic1d,
-    /// Box `size` (default 50 x 50), periodic in x and y [SEED].
+    /// Box `size` (default 50 x 50), periodic in x and y \[SEED\].
     #[serde(rename = "periodic-2d")]
     Periodic2d,
-    /// Disk of radius `radius` (default 25) with a rigid wall [SEED].
+    /// Disk of radius `radius` (default 25) with a rigid wall \[SEED\].
     Disk,
 }
 
@@ -82,7 +82,7 @@ pub struct CloneSpec {
     pub degradation_factor: f64,
 }
 
-/// How contacts of two dead cells combine their degradation scales [PROPOSED: product].
+/// How contacts of two dead cells combine their degradation scales \[PROPOSED: product\].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum DeadContactRule {
@@ -94,49 +94,49 @@ pub enum DeadContactRule {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelParams {
-    /// R, node radius; the node diameter is the unit length [SEED].
+    /// R, node radius; the node diameter is the unit length \[SEED\].
     pub node_radius: f64,
-    /// K, Hertz prefactor: F = K W delta^{3/2} [INFERRED from F_stall = 3.16 at delta = 0.1].
+    /// K, Hertz prefactor: F = K W delta^{3/2} \[INFERRED from F_stall = 3.16 at delta = 0.1\].
     pub hertz_stiffness: f64,
-    /// h_int = K_int / K [INPARTS `inthardnessfactor` = 1].
+    /// h_int = K_int / K \[INPARTS `inthardnessfactor` = 1\].
     pub internal_hardness_factor: f64,
-    /// K_w, wall stiffness; omitted = K, and it then follows K [PROPOSED].
+    /// K_w, wall stiffness; omitted = K, and it then follows K \[PROPOSED\].
     #[serde(skip_serializing_if = "Option::is_none")]
     pub wall_stiffness: Option<f64>,
-    /// w(0) of the node weight w(g) = w0 + (1 - w0) g [PROPOSED, 0.5 from continuity; 1 = no softness].
+    /// w(0) of the node weight w(g) = w0 + (1 - w0) g \[PROPOSED, 0.5 from continuity; 1 = no softness\].
     pub node_weight_at_birth: f64,
-    /// mu0, mobility scale [PROPOSED, 1].
+    /// mu0, mobility scale \[PROPOSED, 1\].
     pub mobility_scale: f64,
-    /// mu_par / mu0 [PROPOSED, 1/2 = isotropic node friction 1].
+    /// mu_par / mu0 \[PROPOSED, 1/2 = isotropic node friction 1\].
     pub mobility_parallel: f64,
-    /// mu_perp / mu0 [PROPOSED, 1/2].
+    /// mu_perp / mu0 \[PROPOSED, 1/2\].
     pub mobility_perpendicular: f64,
-    /// mu_b / mu0 [PROPOSED, 2].
+    /// mu_b / mu0 \[PROPOSED, 2\].
     pub mobility_separation: f64,
     /// mu_phi = mu0/(b^2/2 + R^2) if true, else the node-only 2 mu0/b^2 (singular at b = 0,
-    /// allowed only with lifecycle = false) [PROPOSED].
+    /// allowed only with lifecycle = false) \[PROPOSED\].
     pub disk_rotational_drag: bool,
-    /// gamma, base growth rate of g [PROPOSED, 0.1].
+    /// gamma, base growth rate of g \[PROPOSED, 0.1\].
     pub growth_rate: f64,
-    /// lambda, steepness of the erf in G(F) [PROPOSED, 5].
+    /// lambda, steepness of the erf in G(F) \[PROPOSED, 5\].
     pub growth_steepness: f64,
-    /// F_stall [SEED, 3.16].
+    /// F_stall \[SEED, 3.16\].
     pub stall_force: f64,
-    /// Relative noise of a newborn's growth rate: gamma (1 + a xi), xi ~ U(-1, 1) [SEED: none].
+    /// Relative noise of a newborn's growth rate: gamma (1 + a xi), xi ~ U(-1, 1) \[SEED: none\].
     pub growth_rate_noise: f64,
-    /// k_death [SEED, 0.01].
+    /// k_death \[SEED, 0.01\].
     pub death_rate: f64,
-    /// T_deg [SEED, 10].
+    /// T_deg \[SEED, 10\].
     pub degradation_time: f64,
-    /// S threshold that defines k_deg and "interacting" dead cells [SEED, 0.1].
+    /// S threshold that defines k_deg and "interacting" dead cells \[SEED, 0.1\].
     pub effective_removal_threshold: f64,
-    /// Dead-dead contact scaling [PROPOSED: S_i S_j].
+    /// Dead-dead contact scaling \[PROPOSED: S_i S_j\].
     pub dead_contact_rule: DeadContactRule,
-    /// Scale the dead cell's backbone force by S too [PROPOSED: false, b_eq frozen].
+    /// Scale the dead cell's backbone force by S too \[PROPOSED: false, b_eq frozen\].
     pub degrade_backbone: bool,
-    /// The backbone also pulls when stretched (same law, sign-symmetric) [PROPOSED: true].
+    /// The backbone also pulls when stretched (same law, sign-symmetric) \[PROPOSED: true\].
     pub backbone_extension: bool,
-    /// Daughters' angle = mother's + a xi, xi ~ U(-1, 1), in radians [PROPOSED: 0].
+    /// Daughters' angle = mother's + a xi, xi ~ U(-1, 1), in radians \[PROPOSED: 0\].
     pub division_angle_noise: f64,
     /// Growth, death, division on; false gives frozen cells (mechanics only).
     pub lifecycle: bool,
@@ -178,7 +178,7 @@ impl ModelParams {
     }
 }
 
-/// Initialisation protocol (spec section 8) [PROPOSED].
+/// Initialisation protocol (spec section 8) \[PROPOSED\].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InitProtocol {
@@ -192,9 +192,9 @@ pub enum InitProtocol {
 #[serde(deny_unknown_fields, default)]
 pub struct InitParams {
     pub protocol: InitProtocol,
-    /// Cells of the random fill per unit area (2D) or length (1D) [PROPOSED, 0.1].
+    /// Cells of the random fill per unit area (2D) or length (1D) \[PROPOSED, 0.1\].
     pub density: f64,
-    /// E of every cell during t < 0 under protocol "relabel" [PROPOSED, 0].
+    /// E of every cell during t < 0 under protocol "relabel" \[PROPOSED, 0\].
     pub equilibration_degradation_factor: f64,
 }
 
@@ -208,9 +208,9 @@ impl Default for InitParams {
 #[serde(deny_unknown_fields, default)]
 pub struct RunParams {
     pub seed: u64,
-    /// T_eq: the fill starts at t = -T_eq [PROPOSED, 1000 >= 15 generations].
+    /// T_eq: the fill starts at t = -T_eq \[PROPOSED, 1000 >= 15 generations\].
     pub equilibration_time: f64,
-    /// t_f [SEED, 5000].
+    /// t_f \[SEED, 5000\].
     pub final_time: f64,
     /// A population larger than this stops the run with an error (a runaway population would
     /// otherwise exhaust memory).
@@ -247,9 +247,9 @@ pub struct ObserveParams {
     pub snapshot_every: f64,
     /// Time between checkpoints (and rewrites of the observables file).
     pub checkpoint_every: f64,
-    /// n_a, equal-area annuli of the disk [SEED equal area; PROPOSED 10].
+    /// n_a, equal-area annuli of the disk \[SEED equal area; PROPOSED 10\].
     pub annulus_count: usize,
-    /// Named groups of annuli; default wall = outermost, bulk = innermost [PROPOSED].
+    /// Named groups of annuli; default wall = outermost, bulk = innermost \[PROPOSED\].
     pub regions: BTreeMap<String, Vec<usize>>,
 }
 
