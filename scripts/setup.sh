@@ -13,7 +13,7 @@ if [[ ! -x .venv/bin/python ]]; then
 fi
 
 # The build tool; the package's own dependencies and its test extra (pyproject.toml, the one
-# list of them) are installed by `maturin develop --extras test` below.
+# list of them) are installed by `maturin develop --extras test,docs` below.
 if ! .venv/bin/python -c "import maturin" 2>/dev/null; then
     echo "setup: installing maturin into .venv"
     .venv/bin/python -m pip install --quiet --disable-pip-version-check "maturin>=1.5,<2"
@@ -25,7 +25,7 @@ echo "setup: building the engine (maturin develop --release; the first build tak
 log="$(mktemp)"
 trap 'rm -f "$log"' EXIT
 if ! VIRTUAL_ENV="$PWD/.venv" PATH="$PWD/.venv/bin:$PATH" \
-    .venv/bin/maturin develop --release --extras test >"$log" 2>&1; then
+    .venv/bin/maturin develop --release --extras test,docs >"$log" 2>&1; then
     cat "$log" >&2
     echo "setup: the engine build failed (output above)" >&2
     exit 1

@@ -10,6 +10,10 @@ the Python workflow around it::
     st = sim.state()
 
     turnover.run(cfg, out="runs/h-vs-l", seed=7)   # a run directory: observables.nc, ...
+
+    from turnover.sweep import sweep               # a study: every realisation a Dask task
+    sweep("examples/study-2d.toml", "studies/2d", scale="quick")
+    ds = turnover.load_study("studies/2d")         # one lazy Dataset over (point, realisation)
 """
 
 import importlib
@@ -30,8 +34,10 @@ from turnover.simulation import Simulation
 from turnover.state import Forces, State
 
 if TYPE_CHECKING:
+    from turnover.io.study_dir import load_study
     from turnover.io.trajectory import read_frame
     from turnover.runner import PopulationWarning, RunDirectoryError, run
+    from turnover.study import Study, StudyError
 
 #: Names imported on first use: the run workflow needs xarray and gsd, which take longer to
 #: import than the rest of the package (`turnover --version` should not wait for them).
@@ -40,6 +46,9 @@ _LAZY = {
     "RunDirectoryError": "turnover.runner",
     "PopulationWarning": "turnover.runner",
     "read_frame": "turnover.io.trajectory",
+    "load_study": "turnover.io.study_dir",
+    "Study": "turnover.study",
+    "StudyError": "turnover.study",
 }
 
 
@@ -62,10 +71,13 @@ __all__ = [
     "Simulation",
     "SimulationError",
     "State",
+    "Study",
+    "StudyError",
     "__version__",
     "degradation_rate",
     "degradation_scale",
     "growth_regulation",
+    "load_study",
     "node_weight",
     "read_frame",
     "run",

@@ -4,6 +4,8 @@
     turnover run CONFIG.toml --out DIR [--seed N] [--resume] [--overwrite] [--final-time T]
                  [--quiet]
     turnover info DIR
+    turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
+                   [--resume] [--quiet]
     turnover demo --out DIR [--quick] [--overwrite] [--seed N] [--config FILE]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
@@ -43,10 +45,21 @@ QUICK = {
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", "-V", prog_name="turnover")
 def main() -> None:
-    """turnover: competition of growing, dividing and dying dumbbell cells."""
+    """turnover: competition of growing, dividing and dying dumbbell cells.
+
+    \b
+    turnover demo --out demo-output --quick   try it (seconds)
+    turnover run CONFIG.toml --out DIR        one realisation into a run directory
+    turnover info DIR                         what a run or study directory holds
+    turnover sweep STUDY.toml --out DIR       every realisation of a study, on Dask
+
+    Errors in the input print one line and exit with status 1; Ctrl-C exits with 130 and
+    leaves DIR resumable with --resume. Documentation: bash scripts/docs.sh
+    (docs/_build/html).
+    """
 
 
-@main.command("run")
+@main.command("run", short_help="Run one realisation into a run directory.")
 @click.argument("config_path", metavar="CONFIG.toml", type=click.Path(path_type=Path))
 @click.option(
     "--out",
@@ -75,7 +88,7 @@ def run_command(
     final_time: float | None,
     quiet: bool,
 ) -> None:
-    """Run one realization of CONFIG.toml into the directory DIR.
+    """Run one realisation of CONFIG.toml into the directory DIR.
 
     Observes every observe.every time units (from the random fill at t = -T_eq), writes GSD
     snapshots every observe.snapshot_every (if > 0) and a checkpoint every
@@ -106,14 +119,110 @@ def run_command(
             )
 
 
-@main.command()
+@main.command(short_help="Describe a run or study directory.")
 @click.argument("out", metavar="DIR", type=click.Path(path_type=Path))
 def info(out: Path) -> None:
-    """What the run directory DIR holds: config, progress, observations, frames, files."""
+    """What the run directory DIR holds: config, progress, observations, frames, files.
+
+    For a study directory (turnover sweep): the study and how many runs are in each state.
+    """
+    from turnover.io.study_dir import INDEX_FILE, describe_study
     from turnover.runner import describe
 
     with _one_line_errors(out):
-        click.echo(format_info(out, describe(out)))
+        if (out / INDEX_FILE).exists():
+            click.echo(format_study_info(out, describe_study(out)))
+        else:
+            click.echo(format_info(out, describe(out)))
+
+
+@main.command("sweep", short_help="Run every realisation of a study on Dask.")
+@click.argument("study_path", metavar="STUDY.toml", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Study directory: study.toml, index.json, runs/<point>/<realisation>/.",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="A running Dask scheduler (tcp://host:port); 'synchronous' runs one run at a time "
+    "in this process. Default: a local cluster.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Worker processes of the local cluster, one thread each (default: the cores).",
+)
+@click.option(
+    "--scale",
+    type=click.Choice(["quick", "paper"]),
+    default=None,
+    help="Override study.scale: the study's [scale.quick] or [scale.paper] values.",
+)
+@click.option(
+    "--resume", is_flag=True, help="Continue the study in DIR: finished runs are skipped."
+)
+@click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
+def sweep_command(
+    study_path: Path,
+    out: Path,
+    scheduler: str | None,
+    workers: int | None,
+    scale: str | None,
+    resume: bool,
+    quiet: bool,
+) -> None:
+    """Run every realisation of the study STUDY.toml, each a Dask task, into DIR.
+
+    The whole study is validated before any run starts. Each realisation gets its own run
+    directory (as turnover run) and a seed derived from study.seed; a killed sweep continues
+    with --resume, which skips finished runs and resumes interrupted ones from their
+    checkpoints. See docs/sweeps.md.
+    """
+    from turnover.sweep import sweep
+
+    hint = f"continue with: turnover sweep {study_path} --out {out} --resume"
+    with _one_line_errors(out, hint=hint):
+        result = sweep(
+            study_path,
+            out,
+            scheduler=scheduler,
+            workers=workers,
+            resume=resume,
+            progress=not quiet,
+            scale=scale,
+        )
+    if not quiet:
+        click.echo(
+            f"{out}: {result.finished} of {result.total} runs finished ({result.computed} "
+            f"computed now, {result.skipped} already finished), {len(result.failed)} failed, "
+            f"{result.wall_s:.1f} s"
+        )
+    if result.failed:
+        run_id, error = next(iter(result.failed.items()))
+        raise click.ClickException(
+            f"{len(result.failed)} of {result.total} runs failed (first: {run_id}: {error}); "
+            f"details in {out}/index.json; after a fix, {hint}"
+        )
+
+
+def format_study_info(out: Path, info: dict[str, Any]) -> str:
+    """The text of `turnover info` for a study directory."""
+    lines = [
+        f"{out}: turnover study directory",
+        f"  study           {info['name']} (scale {info['scale']}, seed {info['seed']})",
+    ]
+    for kind, count in info["points"].items():
+        lines.append(f"  {kind:<16}{count} state points")
+    states = ", ".join(f"{n} {state}" for state, n in info["states"].items())
+    lines.append(f"  runs            {info['runs']}: {states}")
+    lines.append(f"  disk            {_size(info['bytes'])}")
+    return "\n".join(lines)
 
 
 def format_info(out: Path, info: dict[str, Any]) -> str:
@@ -176,8 +285,9 @@ class _one_line_errors:
     """Turn the errors a user can cause into one line on stderr and exit status 1 (130 for
     Ctrl-C), never a traceback."""
 
-    def __init__(self, out: Path) -> None:
+    def __init__(self, out: Path, hint: str | None = None) -> None:
         self.out = out
+        self.hint = hint or f"continue with: turnover run ... --out {out} --resume"
 
     def __enter__(self) -> None:
         return None
@@ -186,9 +296,7 @@ class _one_line_errors:
         if kind is None or issubclass(kind, click.exceptions.Exit):
             return False
         if issubclass(kind, KeyboardInterrupt):
-            click.echo(
-                f"interrupted; continue with: turnover run ... --out {self.out} --resume", err=True
-            )
+            click.echo(f"interrupted; {self.hint}", err=True)
             raise SystemExit(130)
         if issubclass(kind, (ConfigError, CheckpointError, SimulationError, OSError)):
             raise click.ClickException(str(error)) from None
@@ -203,7 +311,7 @@ def demo_config() -> Config:
     return Config.from_toml_text(text, source="turnover/data/demo.toml")
 
 
-@main.command()
+@main.command(short_help="The demo: H (E = 20) against L (E = 0), with figures.")
 @click.option(
     "--out",
     "out",
@@ -224,7 +332,8 @@ def demo_config() -> Config:
 def demo(
     out: Path, quick: bool, overwrite: bool, seed: int | None, config_path: Path | None
 ) -> None:
-    """One competition run in the 2D periodic box: H (E = 20) against L (E = 0).
+    """H (E = 20) against L (E = 0) in a 20 x 20 periodic box from t = -200 to 500
+    (examples/quick-competition-2d.toml), or the config of --config.
 
     Samples the clone counts every 5 time units from the random fill at t = -T_eq to t_f and
     writes a snapshot of the final state, the clone fractions over time (PNG and CSV) and the

@@ -162,10 +162,12 @@ class Simulation:
 
     @property
     def seed(self) -> int:
+        """The seed of every random number of this simulation (`seed=` or ``run.seed``)."""
         return self._engine.seed
 
     @property
     def dt(self) -> float:
+        """dt, the time step (``dt`` of the config)."""
         return self._engine.dt
 
     @property

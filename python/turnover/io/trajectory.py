@@ -132,9 +132,11 @@ class TrajectoryWriter:
         self._file = gsd.hoomd.open(self.path, mode="a" if append else "w")
 
     def append(self, state: State, degradation_scales: np.ndarray, step: int) -> None:
+        """Buffer one frame of `state` (`make_frame`); it is on disk after the next `flush`."""
         self._file.append(make_frame(state, degradation_scales, self._config, step))
 
     def flush(self) -> None:
+        """Commit the buffered frames: they survive a kill from now on."""
         self._file.flush()
 
     def __len__(self) -> int:

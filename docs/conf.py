@@ -1,0 +1,81 @@
+"""Sphinx configuration of the turnover documentation site.
+
+Build it with ``bash scripts/docs.sh`` (which installs Sphinx and MyST into .venv when missing)
+or, in a set-up .venv, ``.venv/bin/sphinx-build -W --keep-going -b html docs docs/_build/html``.
+The pages are Markdown (MyST); the API reference is generated from the package's docstrings, so
+the package and its engine must be importable (``bash scripts/setup.sh``). The build needs no
+network (see decisions/0009-sphinx-docs.md).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import turnover
+
+DOCS = Path(__file__).resolve().parent
+sys.path.insert(0, str(DOCS / "_ext"))
+
+project = "turnover"
+author = "The turnover developers"
+copyright = "The turnover developers"
+# One version: the Cargo workspace's, compiled into turnover._core by maturin.
+release = turnover.__version__
+version = ".".join(release.split(".")[:2])
+
+extensions = [
+    "myst_parser",
+    "sphinx.ext.autodoc",
+    "sphinx.ext.napoleon",
+    "sphinx.ext.mathjax",
+    "repository_links",
+]
+
+root_doc = "index"
+source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
+exclude_patterns = ["_build", "_ext", "Thumbs.db", ".DS_Store"]
+
+# MyST: $...$ and $$...$$ math as written in the Markdown pages, ::: fences, anchors for the
+# headings that pages link to (model.md#units).
+myst_enable_extensions = ["dollarmath", "colon_fence", "deflist"]
+myst_heading_anchors = 3
+# Anchors as GitHub makes them, so that a link such as output.md#observablesnc works in both.
+myst_heading_slug_func = "mdit_py_plugins.anchors.index.slugify"
+
+# Docstrings: `Name` in single backticks is a cross-reference where it resolves, plain code where
+# it does not (no warning: docstrings also quote config keys and engine names that way).
+default_role = "py:obj"
+autodoc_default_options = {"members": True, "member-order": "bysource"}
+autodoc_typehints = "signature"
+autodoc_typehints_format = "short"
+autodoc_preserve_defaults = True
+napoleon_google_docstring = True
+napoleon_numpy_docstring = True
+napoleon_use_rtype = False
+
+# No intersphinx: the build must work offline. Links to numpy or xarray are written as URLs.
+
+html_theme = "alabaster"
+html_title = f"turnover {release}"
+html_theme_options = {
+    "description": "Competition in cellular renewing active matter",
+    "fixed_sidebar": True,
+    "page_width": "1100px",
+    "sidebar_width": "240px",
+}
+html_static_path: list[str] = []
+html_show_sourcelink = True
+
+
+def _skip_namedtuple_fields(app, what, name, obj, skip, options):
+    """A NamedTuple's fields are documented by its docstring's Attributes section; autodoc's
+    own entries for them ("Alias for field number 0") would describe them a second time."""
+    doc = getattr(obj, "__doc__", None) or ""
+    if what == "class" and doc.startswith("Alias for field number"):
+        return True
+    return None
+
+
+def setup(app):
+    app.connect("autodoc-skip-member", _skip_namedtuple_fields)

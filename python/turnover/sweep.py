@@ -1,0 +1,724 @@
+"""Ensembles on Dask: every realisation of a study is one task that writes one run directory.
+
+    turnover.sweep("examples/study-2d.toml", "studies/2d")                 # LocalCluster
+    turnover.sweep(study, "studies/2d", scheduler="tcp://10.0.0.1:8786")   # an existing cluster
+    turnover.sweep(study, "studies/2d", resume=True)                       # after a crash
+
+`sweep` validates the whole study first (`turnover.study.Study`), then submits every run that
+has not finished to a Dask cluster: by default a `distributed.LocalCluster` with one
+single-threaded worker process per core; an address (``tcp://host:port``), a `Client` or a
+cluster object (e.g. dask-jobqueue's ``SLURMCluster``, examples/slurm_sweep.py) uses that
+cluster instead; ``scheduler="synchronous"`` runs the tasks one after the other in this process.
+
+A task (`run_task`) takes the run's lock, an exclusive `fcntl.flock` on
+``attempts/<label>/<r>.jsonl``, appends its owner (pid, host, time, the checkpoint it starts
+from) to that file and calls ``turnover.run(config, run_dir, seed, resume=True)``: a fresh run
+starts, an interrupted one continues from its checkpoint, a finished one is left as it is. A
+worker that outlived a killed driver and still writes a run holds its lock, so the resumed
+sweep's task for that run waits for it and then finds the run finished. Tasks whose worker
+dies are rescheduled by the scheduler (up to ``distributed.scheduler.allowed-failures`` times;
+`ALLOWED_FAILURES` on the local cluster); a task that raises is retried `retries` times. A run
+that fails for good (e.g. a `SimulationError`) is recorded as failed and the others go on.
+
+The driver keeps the study index (index.json, `turnover.io.study_dir`): every run's state and,
+once finished, the SHA-256 of its observables.nc. With ``resume=True`` the finished runs are
+verified against it and skipped. docs/sweeps.md describes the directory and its guarantees.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import fcntl
+import hashlib
+import json
+import logging
+import os
+import resource
+import socket
+import threading
+import time
+import warnings
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from tqdm import tqdm
+
+from turnover._atomic import atomic_write
+from turnover._core import ConfigError, SimulationError
+from turnover._provenance import __version__, git_commit, now
+from turnover.io.study_dir import (
+    ATTEMPTS_DIR,
+    DRIVER_LOCK,
+    INDEX_FILE,
+    INDEX_FORMAT,
+    INDEX_SCHEMA_VERSION,
+    OBSERVABLES_FILE,
+    STUDY_FILE,
+    read_index,
+    read_run_status,
+    sha256_file,
+    write_index,
+)
+from turnover.study import Realisation, Study, StudyError
+
+log = logging.getLogger(__name__)
+
+#: Retries of a task that raised (an I/O error, say); worker deaths are counted separately.
+DEFAULT_RETRIES = 2
+#: Worker deaths a task may suffer on the local cluster before it is given up (Dask's
+#: ``distributed.scheduler.allowed-failures``; an external scheduler uses its own setting).
+ALLOWED_FAILURES = 3
+#: Topic of the events (a run started) that tasks send to the driver's progress bar.
+EVENT_TOPIC = "turnover-sweep"
+#: Seconds between two polls of a held lock, and the least between two rewrites of index.json.
+LOCK_POLL = 0.5
+INDEX_EVERY = 2.0
+CONNECT_TIMEOUT = 30
+#: Config keys that may differ between a study directory and the study that resumes it.
+RESUME_FREE_KEYS = frozenset({"threads"})
+
+
+@dataclasses.dataclass(frozen=True)
+class SweepResult:
+    """What a sweep did: runs in the study, runs finished now (this call and before), runs
+    this call computed (to the end, from scratch or from a checkpoint), runs it found finished,
+    and the runs that failed (run id -> error)."""
+
+    out: Path
+    total: int
+    finished: int
+    computed: int
+    skipped: int
+    failed: dict[str, str]
+    wall_s: float
+
+
+def sweep(
+    study: Study | str | os.PathLike[str],
+    out: str | os.PathLike[str],
+    *,
+    scheduler: Any = None,
+    workers: int | None = None,
+    resume: bool = False,
+    progress: bool = True,
+    scale: str | None = None,
+    retries: int = DEFAULT_RETRIES,
+) -> SweepResult:
+    """Run every realisation of `study` (a `Study` or a study file) into the directory `out`.
+
+    `scheduler`: None for a `LocalCluster` of `workers` processes (default: the machine's
+    cores) with one thread each; ``"synchronous"`` to run in this process, one run at a time;
+    an address ``"tcp://host:port"``, a `distributed.Client` or a Dask cluster object to use
+    that cluster. `resume` continues a study directory: finished runs (verified by the
+    SHA-256 in index.json) are skipped, interrupted ones continue from their checkpoints. A
+    new `out` must be missing or empty. `scale` overrides the study file's ``study.scale``.
+
+    Raises `StudyError` for a bad study file, or a directory that holds something else or
+    another study, before any run starts. Runs that fail are reported in the result (and in
+    index.json), not raised.
+    """
+    began = time.perf_counter()
+    if not isinstance(study, Study):
+        study = Study.from_toml(study, scale=scale)
+    elif scale is not None and scale != study.scale:
+        raise StudyError(f"scale = {scale!r}, but the Study was built at scale {study.scale!r}")
+    if workers is not None and (isinstance(workers, bool) or workers < 1):
+        raise StudyError(f"workers = {workers!r}: allowed an integer >= 1")
+    if workers is not None and scheduler is not None:
+        raise StudyError(
+            "workers: applies to the local cluster only (no --scheduler); with --scheduler the "
+            "cluster has its own workers, or none ('synchronous')"
+        )
+    if retries < 0:
+        raise StudyError(f"retries = {retries!r}: allowed an integer >= 0")
+    out = Path(out).absolute()
+    if out.exists() and not out.is_dir():
+        raise StudyError(f"{out}: exists and is not a directory")
+    out.mkdir(parents=True, exist_ok=True)
+
+    with _driver_lock(out):
+        index = _open_index(study, out, resume)
+        runs = list(study.realisations())
+        todo = _scan(study, out, runs, index)
+        write_index(out, index)
+        book = _Book(out, index, total=len(runs), skipped=len(runs) - len(todo))
+        with book.progress_bar(study.name, progress):
+            try:
+                if todo and scheduler == "synchronous":
+                    _run_synchronously(out, todo, book)
+                elif todo:
+                    _run_on_dask(out, todo, book, scheduler, workers, retries)
+            finally:
+                write_index(out, index)
+    return SweepResult(
+        out=out,
+        total=len(runs),
+        finished=sum(1 for e in index["runs"].values() if e["state"] == "finished"),
+        computed=book.computed,
+        skipped=book.skipped,
+        failed=dict(book.failed),
+        wall_s=time.perf_counter() - began,
+    )
+
+
+# --- the task -------------------------------------------------------------------------------
+
+
+def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, seed: int) -> dict:
+    """Compute one realisation (runs on a Dask worker): lock it, log the attempt, and run or
+    resume it with `turnover.run`. Returns the run's state (finished or failed), the SHA-256
+    of its observables.nc, whether this attempt computed anything, where it ran, its wall time
+    and the peak resident memory of the worker process so far (``max_rss_mb``).
+
+    A `SimulationError` or a refused run directory is returned as a failure (retrying cannot
+    help); any other exception propagates, so that Dask retries the task.
+    """
+    from turnover.config import Config
+    from turnover.runner import run
+
+    root = Path(out)
+    path = root / run_dir
+    lock = _FileLock(root / attempts)
+    waited = lock.acquire(on_wait=lambda owner: _event({"run": run_id, "event": "waiting"}))
+    began = time.perf_counter()
+    try:
+        before = read_run_status(path)
+        state_before = None if before is None else before.get("state")
+        attempt = {
+            "pid": os.getpid(),
+            "host": socket.gethostname(),
+            "from_step": None if before is None else before.get("step"),
+            "state_before": state_before,
+            "waited_s": round(waited, 3),
+        }
+        lock.log({"event": "start", "time": now(), **attempt})
+        _event({"run": run_id, "event": "start"})
+        try:
+            cfg = Config.from_toml_text(config, source=f"{run_id} config")
+            run(cfg, path, seed, resume=True, progress=False)
+        except (SimulationError, ConfigError) as e:
+            result = {"state": "failed", "error": f"{type(e).__name__}: {e}"}
+        except BaseException as e:
+            lock.log({"event": "end", "time": now(), "state": "error", "error": repr(e)})
+            raise
+        else:
+            result = {
+                "state": "finished",
+                "sha256": sha256_file(path / OBSERVABLES_FILE),
+                "computed": state_before != "finished",
+            }
+        result.update(
+            attempt,
+            wall_s=round(time.perf_counter() - began, 3),
+            max_rss_mb=round(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024, 1),
+        )
+        lock.log({"event": "end", "time": now(), **result})
+        return result
+    finally:
+        lock.release()
+
+
+def _event(message: dict[str, Any]) -> None:
+    """Tell the driver (progress bar) about a task; nothing outside a Dask worker."""
+    try:
+        from distributed import get_worker
+
+        get_worker().log_event(EVENT_TOPIC, message)
+    except (ImportError, ValueError):
+        pass
+
+
+class _FileLock:
+    """An exclusive `fcntl.flock` on a file that also logs its owners (JSON lines).
+
+    flock locks are released by the kernel when their holder dies, so a killed worker or
+    driver never leaves a stale lock. They exclude processes on one host; across hosts they
+    hold only where the shared file system implements them (docs/sweeps.md, Locks).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.fd: int | None = None
+
+    def acquire(self, *, blocking: bool = True, on_wait: Any = None) -> float:
+        """Take the lock, polling while another process holds it; returns the seconds
+        waited. With ``blocking=False`` raises `_LockHeld` instead of waiting."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        began = time.perf_counter()
+        told = False
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if not blocking:
+                    os.close(fd)
+                    raise _LockHeld(self.owner()) from None
+                if on_wait is not None and not told:
+                    on_wait(self.owner())
+                    told = True
+                time.sleep(LOCK_POLL)
+        self.fd = fd
+        return time.perf_counter() - began
+
+    def log(self, record: dict[str, Any]) -> None:
+        assert self.fd is not None
+        os.write(self.fd, (json.dumps(record) + "\n").encode())
+        os.fsync(self.fd)
+
+    def truncate(self) -> None:
+        assert self.fd is not None
+        os.ftruncate(self.fd, 0)
+
+    def release(self) -> None:
+        if self.fd is not None:
+            fcntl.flock(self.fd, fcntl.LOCK_UN)
+            os.close(self.fd)
+            self.fd = None
+
+    def owner(self) -> dict[str, Any] | None:
+        """The last owner the file names (its last "start" record)."""
+        try:
+            lines = self.path.read_text(encoding="utf-8").splitlines()
+        except OSError:
+            return None
+        for line in reversed(lines):
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if isinstance(record, dict) and record.get("event") == "start":
+                return record
+        return None
+
+
+class _LockHeld(Exception):
+    def __init__(self, owner: dict[str, Any] | None) -> None:
+        super().__init__(owner)
+        self.owner = owner
+
+
+def read_attempts(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
+    """The records of an attempts file (attempts/<label>/<r>.jsonl): one "start" and, unless
+    the attempt was killed, one "end" per attempt."""
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        return []
+    return [json.loads(line) for line in lines if line.strip()]
+
+
+# --- the driver -----------------------------------------------------------------------------
+
+
+@contextlib.contextmanager
+def _driver_lock(out: Path) -> Iterator[None]:
+    """One driver per study directory at a time."""
+    lock = _FileLock(out / DRIVER_LOCK)
+    try:
+        lock.acquire(blocking=False)
+    except _LockHeld as held:
+        who = held.owner or {}
+        raise StudyError(
+            f"{out}: another sweep is running in it (pid {who.get('pid', '?')} on "
+            f"{who.get('host', '?')} since {who.get('time', '?')}); wait for it or stop it"
+        ) from None
+    try:
+        lock.truncate()
+        lock.log(
+            {"event": "start", "pid": os.getpid(), "host": socket.gethostname(), "time": now()}
+        )
+        yield
+    finally:
+        lock.release()
+
+
+def _open_index(study: Study, out: Path, resume: bool) -> dict[str, Any]:
+    """The index of a new study directory, or that of the study being resumed (with the
+    runs the study adds)."""
+    existing = read_index(out)
+    if existing is None:
+        others = sorted(p.name for p in out.iterdir() if p.name != DRIVER_LOCK)
+        if others:
+            what = "nothing to resume there" if resume else "choose a new directory for the study"
+            raise StudyError(
+                f"{out}: exists, is not empty ({others[0]}, ...) and holds no study "
+                f"({INDEX_FILE}); {what}"
+            )
+        index = _new_index(study)
+        atomic_write(out / STUDY_FILE, study.text.encode())
+        write_index(out, index)
+        return index
+    if not resume:
+        raise StudyError(
+            f"{out}: holds a study already ({INDEX_FILE}); pass --resume (resume=True) to "
+            "continue it, or choose another directory"
+        )
+    _check_same_study(study, existing, out)
+    fresh = _new_index(study)
+    for run_id in fresh["runs"]:
+        if run_id in existing["runs"]:
+            fresh["runs"][run_id] = existing["runs"][run_id]
+    fresh["created"] = existing.get("created", fresh["created"])
+    if study.text != (out / STUDY_FILE).read_text(encoding="utf-8"):
+        atomic_write(out / STUDY_FILE, study.text.encode())
+    return fresh
+
+
+def _new_index(study: Study) -> dict[str, Any]:
+    points = [
+        {
+            "label": p.label,
+            "kind": p.kind,
+            "clones": list(p.clone_names),
+            "degradation_factors": list(p.degradation_factors),
+            "axes": dict(p.axes),
+            "realisations": p.realisations,
+            "config": p.config.to_toml(),
+        }
+        for p in study.points
+    ]
+    runs = {
+        r.id: {
+            "point": r.point.label,
+            "realisation": r.index,
+            "dir": str(r.run_dir),
+            "attempts": _attempts_path(r),
+            "seed": r.seed,
+            "state": "pending",
+            "sha256": None,
+        }
+        for r in study.realisations()
+    }
+    return {
+        "format": INDEX_FORMAT,
+        "schema_version": INDEX_SCHEMA_VERSION,
+        "name": study.name,
+        "seed": study.seed,
+        "scale": study.scale,
+        "created": now(),
+        "points": points,
+        "runs": runs,
+    }
+
+
+def _attempts_path(r: Realisation) -> str:
+    return f"{ATTEMPTS_DIR}/{r.point.label}/{r.name}.jsonl"
+
+
+def _check_same_study(study: Study, existing: dict[str, Any], out: Path) -> None:
+    """Refuse to resume a directory with a study whose runs would differ from its runs."""
+    from turnover.config import Config
+    from turnover.runner import config_differences
+
+    again = f"resume with the study's own file ({out / STUDY_FILE}) or choose a new directory"
+    if existing["seed"] != study.seed:
+        raise StudyError(
+            f"{out}: holds the study with study.seed = {existing['seed']}, not {study.seed}; "
+            f"{again}"
+        )
+    if existing["scale"] != study.scale:
+        raise StudyError(
+            f"{out}: holds the study at scale {existing['scale']!r}, not {study.scale!r}; "
+            f"resume with --scale {existing['scale']} (scale={existing['scale']!r})"
+        )
+    points = {p.label: p for p in study.points}
+    for old in existing["points"]:
+        new = points.get(old["label"])
+        if new is None:
+            raise StudyError(
+                f"{out}: holds the state point {old['label']}, which this study does not have; "
+                f"{again}"
+            )
+        differing = config_differences(Config.from_toml_text(old["config"]), new.config)
+        differing -= RESUME_FREE_KEYS
+        if differing:
+            raise StudyError(
+                f"{out}: the state point {old['label']} was run with another config (it "
+                f"differs in {', '.join(sorted(differing))}); {again}"
+            )
+    runs = {r.id: r for r in study.realisations()}
+    for run_id, entry in existing["runs"].items():
+        r = runs.get(run_id)
+        if r is None or str(r.run_dir) != entry["dir"] or r.seed != entry["seed"]:
+            raise StudyError(
+                f"{out}: holds the run {run_id}, which this study does not have (or with "
+                f"another directory or seed); {again}"
+            )
+
+
+def _scan(study: Study, out: Path, runs: list[Realisation], index: dict[str, Any]) -> list:
+    """The runs still to compute. Finished runs are verified: their observables.nc must match
+    the SHA-256 recorded in the index (or is recorded now, if the driver died before)."""
+    todo = []
+    for r in runs:
+        entry = index["runs"][r.id]
+        path = out / r.run_dir
+        status = read_run_status(path)
+        if status is None:
+            if path.is_dir() and any(path.iterdir()):
+                raise StudyError(
+                    f"{path}: not a turnover run directory (no readable status.json); move it "
+                    "away so that the sweep can compute the run"
+                )
+            entry["state"] = "pending"
+            todo.append(r)
+            continue
+        if status.get("state") != "finished":
+            entry["state"] = str(status.get("state"))
+            todo.append(r)
+            continue
+        try:
+            digest = sha256_file(path / OBSERVABLES_FILE)
+        except OSError as e:
+            raise StudyError(
+                f"{path}: finished, but {OBSERVABLES_FILE} cannot be read ({e.strerror}); move "
+                "the run directory away to compute the run again"
+            ) from None
+        recorded = entry.get("sha256")
+        if recorded is not None and recorded != digest:
+            raise StudyError(
+                f"{path / OBSERVABLES_FILE}: its SHA-256 ({digest[:12]}...) differs from the one "
+                f"in {INDEX_FILE} ({recorded[:12]}...): the file changed after the run finished; "
+                "move the run directory away to compute the run again"
+            )
+        entry.update(state="finished", sha256=digest)
+    return todo
+
+
+def _task_arguments(out: Path, r: Realisation) -> dict[str, Any]:
+    return {
+        "out": str(out),
+        "run_id": r.id,
+        "run_dir": str(r.run_dir),
+        "attempts": _attempts_path(r),
+        "config": r.config().to_toml(),
+        "seed": r.seed,
+    }
+
+
+class _Book:
+    """The driver's account of the runs: index entries, counts, the progress bar."""
+
+    def __init__(self, out: Path, index: dict[str, Any], *, total: int, skipped: int) -> None:
+        self.out = out
+        self.index = index
+        self.total = total
+        self.skipped = skipped
+        self.computed = 0
+        self.failed: dict[str, str] = {}
+        self.running: set[str] = set()
+        self.done: set[str] = set()
+        self.lock = threading.Lock()
+        self.bar: tqdm | None = None
+        self.saved = time.perf_counter()
+        self.save_every = INDEX_EVERY
+
+    @contextlib.contextmanager
+    def progress_bar(self, name: str, progress: bool) -> Iterator[None]:
+        with tqdm(
+            total=self.total,
+            initial=self.skipped,
+            unit="run",
+            desc=name,
+            disable=not progress,
+            dynamic_ncols=True,
+            smoothing=0.1,
+            mininterval=1.0,
+            miniters=0,
+            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs{postfix} [{elapsed}<{remaining}]",
+        ) as bar:
+            self.bar = bar
+            self.refresh()
+            try:
+                yield
+            finally:
+                self.refresh()
+                self.bar = None
+
+    def refresh(self) -> None:
+        """Update the bar's counts; the bar redraws at most once a second."""
+        if self.bar is not None and not self.bar.disable:
+            with self.lock:
+                running, failed = len(self.running), len(self.failed)
+            self.bar.set_postfix_str(f"running {running}, failed {failed}", refresh=False)
+            self.bar.update(0)
+
+    def on_event(self, event: Any) -> None:
+        """A task's message (from the scheduler's event log): it started a run."""
+        message = event[1] if isinstance(event, tuple) else event
+        if isinstance(message, dict) and message.get("event") == "start":
+            with self.lock:
+                if message["run"] not in self.done:  # events may arrive after the result
+                    self.running.add(message["run"])
+
+    def started(self, run_id: str) -> None:
+        with self.lock:
+            self.running.add(run_id)
+        self.refresh()
+
+    def record(self, run_id: str, result: dict[str, Any] | None, error: str | None) -> None:
+        entry = self.index["runs"][run_id]
+        with self.lock:
+            self.running.discard(run_id)
+            self.done.add(run_id)
+        if result is not None and result.get("state") == "finished":
+            entry.update(state="finished", sha256=result["sha256"], error=None)
+            entry.update({k: result[k] for k in ("host", "wall_s", "max_rss_mb") if k in result})
+            self.computed += bool(result.get("computed"))
+        else:
+            message = error if result is None else str(result.get("error"))
+            entry.update(state="failed", error=message)
+            self.failed[run_id] = message
+            log.info("%s failed: %s", run_id, message)
+        if self.bar is not None:
+            self.bar.update(1 if entry["state"] == "finished" else 0)
+        self.refresh()
+        if time.perf_counter() - self.saved > self.save_every:
+            began = time.perf_counter()
+            write_index(self.out, self.index)
+            self.saved = time.perf_counter()
+            # a large study's index (about 0.5 kB per run) is not rewritten more often than
+            # it takes to write it, times 20
+            self.save_every = max(INDEX_EVERY, 20 * (self.saved - began))
+
+
+def _run_synchronously(out: Path, todo: list[Realisation], book: _Book) -> None:
+    for r in todo:
+        book.started(r.id)
+        try:
+            result = run_task(**_task_arguments(out, r))
+        except Exception as e:
+            book.record(r.id, None, f"{type(e).__name__}: {e}")
+        else:
+            book.record(r.id, result, None)
+
+
+def _run_on_dask(
+    out: Path,
+    todo: list[Realisation],
+    book: _Book,
+    scheduler: Any,
+    workers: int | None,
+    retries: int,
+) -> None:
+    from distributed import as_completed
+
+    client, owned = _connect(scheduler, workers)
+    futures: list[Any] = []
+    try:
+        _check_workers(client)
+        client.subscribe_topic(EVENT_TOPIC, book.on_event)
+        token = hashlib.sha256(f"{out}\n{time.time_ns()}".encode()).hexdigest()[:10]
+        by_key: dict[str, Realisation] = {}
+        for r in todo:
+            key = f"turnover-run-{token}-{r.id}"
+            by_key[key] = r
+            futures.append(
+                client.submit(
+                    run_task, **_task_arguments(out, r), key=key, pure=False, retries=retries
+                )
+            )
+        completed = as_completed(futures)
+        while not completed.is_empty():
+            batch = completed.next_batch(block=False)
+            if not batch:
+                book.refresh()
+                time.sleep(0.2)
+                continue
+            for future in batch:
+                r = by_key[future.key]
+                if future.status == "finished":
+                    book.record(r.id, future.result(), None)
+                elif future.status == "error":
+                    error = future.exception()
+                    book.record(r.id, None, f"{type(error).__name__}: {error}")
+                else:
+                    book.record(r.id, None, f"the task was {future.status}")
+                future.release()
+    except BaseException:
+        with contextlib.suppress(Exception):
+            client.cancel(futures)
+        raise
+    finally:
+        with contextlib.suppress(Exception):
+            client.unsubscribe_topic(EVENT_TOPIC)
+        for thing in owned:
+            with contextlib.suppress(Exception):
+                thing.close()
+
+
+def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
+    """A Client for the cluster that `scheduler` names, and the objects to close after."""
+    import dask
+    from distributed import Client, LocalCluster
+
+    if scheduler is None:
+        n = workers or os.cpu_count() or 1
+        # a second cluster on the machine (another sweep, a test) finds the scheduler's default
+        # HTTP port taken; distributed then picks a free one and only warns, which is harmless
+        with (
+            dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES}),
+            warnings.catch_warnings(),
+        ):
+            warnings.filterwarnings(
+                "ignore", message="Port .* is already in use", category=UserWarning
+            )
+            cluster = LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
+        client = Client(cluster)
+        return client, [client, cluster]
+    if isinstance(scheduler, Client):
+        return scheduler, []
+    if isinstance(scheduler, str):
+        try:
+            client = Client(scheduler, timeout=CONNECT_TIMEOUT)
+        except (OSError, TimeoutError, ValueError) as e:
+            raise StudyError(f"cannot connect to the Dask scheduler at {scheduler} ({e})") from None
+        return client, [client]
+    if hasattr(scheduler, "scheduler_address"):
+        client = Client(scheduler)
+        return client, [client]
+    raise StudyError(
+        f"scheduler = {scheduler!r}: allowed None (a local cluster), 'synchronous', an address "
+        "'tcp://host:port', a distributed.Client or a Dask cluster"
+    )
+
+
+def _check_workers(client: Any) -> None:
+    """Every connected worker must run this turnover version (a run is a pure function of
+    config, seed and code version); another git commit is logged, not refused, since an
+    editable install changes commit under a running driver without changing what runs."""
+    try:
+        identities = client.run(_identity)
+    except Exception as e:
+        raise StudyError(f"the Dask workers cannot run turnover ({type(e).__name__}: {e})") from e
+    mine = _identity()
+    for worker, theirs in identities.items():
+        if theirs["version"] != mine["version"]:
+            raise StudyError(
+                f"Dask worker {worker} runs turnover {theirs['version']}, this process "
+                f"{mine['version']}: install the same turnover on every worker"
+            )
+        if theirs["commit"] != mine["commit"]:
+            log.warning(
+                "Dask worker %s runs turnover from commit %s, this process from %s",
+                worker,
+                theirs["commit"],
+                mine["commit"],
+            )
+
+
+def _identity() -> dict[str, str]:
+    return {"version": __version__, "commit": git_commit()}
+
+
+__all__ = ["SweepResult", "read_attempts", "run_task", "sweep"]
