@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import random
 import re
 import shutil
 import signal
@@ -524,6 +525,37 @@ def test_resume_after_the_driver_is_killed(kill_toml, kill_reference, tmp_path):
     assert result.failed == {}
     assert result.finished == 6
     assert result.skipped >= 1
+    assert_same_runs(kill_reference, out, Study.from_toml(kill_toml))
+    assert_each_run_computed_once(out)
+    resumed = [k for k, v in attempts_of(out).items() if sum(r["event"] == "start" for r in v) > 1]
+    assert resumed, "no run was interrupted and continued"
+
+
+@pytest.mark.slow
+def test_twenty_random_driver_kills_lose_and_duplicate_nothing(kill_toml, kill_reference, tmp_path):
+    """SIGKILL the sweep driver at 20 random moments (each time resuming the same directory),
+    then resume to the end: the same data as an uninterrupted sweep, every run computed to its
+    end exactly once."""
+    out = tmp_path / "study"
+    rng = random.Random(20261214)
+    kills = 0
+    for _ in range(20):
+        driver = subprocess.Popen(
+            [*_sweep_command(str(kill_toml), "--out", str(out), "--workers", "2"), "--resume"],
+            start_new_session=True,
+        )
+        try:
+            time.sleep(rng.uniform(0.5, 4.0))
+            if driver.poll() is not None:
+                break  # the study finished before this kill
+            os.kill(driver.pid, signal.SIGKILL)
+            driver.wait()
+            kills += 1
+        finally:
+            _kill_group(driver)
+    assert kills == 20, f"the study finished after {kills} kills"
+    result = sweep(kill_toml, out, resume=True, workers=2, progress=False)
+    assert result.failed == {}
     assert_same_runs(kill_reference, out, Study.from_toml(kill_toml))
     assert_each_run_computed_once(out)
     resumed = [k for k, v in attempts_of(out).items() if sum(r["event"] == "start" for r in v) > 1]
