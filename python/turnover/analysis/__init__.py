@@ -8,9 +8,18 @@ formula comes from (the paper, ``shared/docs/model-spec.md`` or ``shared/docs/pi
 * `discretize`: binning with the conventions of InformationMeasures.jl.
 * `pid`: partial information decomposition (Williams-Beer I_min), from samples or a table.
 * `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
+* `homeostasis`: block averages, plateau detection, homeostatic rho_h and P_h with errors.
+* `competition`: ensemble fitness over time, final fitness, competition matrix, quadrants.
 """
 
+from turnover.analysis.competition import (
+    competition_matrix,
+    final_fitness,
+    fitness_series,
+    quadrant_counts,
+)
 from turnover.analysis.discretize import bayesian_blocks_edges, discretize
+from turnover.analysis.homeostasis import block_average, homeostatic_values, plateau_start
 from turnover.analysis.pid import PIDResult, pid, pid_from_pmf
 from turnover.analysis.pid_baselines import (
     PIDNull,
@@ -35,14 +44,21 @@ __all__ = [
     "active_density",
     "active_fraction",
     "bayesian_blocks_edges",
+    "block_average",
+    "competition_matrix",
     "degradation_rate",
     "degradation_scale",
     "discretize",
+    "final_fitness",
+    "fitness_series",
     "generations",
+    "homeostatic_values",
     "neighbouring_bins",
     "pid",
     "pid_bin_sweep",
     "pid_bootstrap",
     "pid_from_pmf",
     "pid_permutation_null",
+    "plateau_start",
+    "quadrant_counts",
 ]
