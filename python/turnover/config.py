@@ -31,6 +31,7 @@ from typing import Any
 
 from turnover import _core
 from turnover._core import ConfigError
+from turnover._files import read_text
 
 
 class Config:
@@ -61,12 +62,7 @@ class Config:
     def from_toml(cls, path: str | os.PathLike[str]) -> Config:
         """Read and validate a TOML file; errors name the file and the field."""
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise ConfigError(f"{path}: config file not found") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise ConfigError(f"{path}: cannot read config file ({e})") from None
+        text = read_text(path, ConfigError, "config file")
         return cls.from_toml_text(text, source=str(path))
 
     @classmethod

@@ -35,6 +35,7 @@ from pathlib import Path, PurePosixPath
 from typing import Any, Literal
 
 from turnover._core import ConfigError
+from turnover._files import read_text
 from turnover.config import Config
 
 if sys.version_info >= (3, 11):
@@ -160,12 +161,7 @@ class Study:
     @classmethod
     def from_toml(cls, path: str | os.PathLike[str], *, scale: str | None = None) -> Study:
         path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise StudyError(f"{path}: study file not found") from None
-        except (OSError, UnicodeDecodeError) as e:
-            raise StudyError(f"{path}: cannot read the study file ({e})") from None
+        text = read_text(path, StudyError, "study file")
         return cls.from_toml_text(text, source=str(path), scale=scale, default_name=path.stem)
 
     @classmethod
