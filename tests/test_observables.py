@@ -57,7 +57,15 @@ def disk_run():
 def test_dimensions_coordinates_and_attributes(disk_run):
     cfg, obs, _, _ = disk_run
     ds = observations_to_dataset(obs, cfg, seed=2, created="2026-01-01T00:00:00+00:00")
-    assert dict(ds.sizes) == {"time": 7, "clone": 2, "i": 2, "j": 2, "annulus": 10, "region": 3}
+    assert dict(ds.sizes) == {
+        "time": 7,
+        "clone": 2,
+        "clone_other": 2,
+        "i": 2,
+        "j": 2,
+        "annulus": 10,
+        "region": 3,
+    }
     np.testing.assert_array_equal(ds.time, [o["time"] for o in obs])
     np.testing.assert_array_equal(ds.step, [o["step"] for o in obs])
     assert list(ds.clone.values) == ["H", "L"]
@@ -71,7 +79,7 @@ def test_dimensions_coordinates_and_attributes(disk_run):
     assert ds.region_annuli.sel(region="middle").values.nonzero()[0].tolist() == [4, 5]
     np.testing.assert_allclose(ds.region_area, [1, 2, 2] * np.asarray(math.pi * 6.4))
     for name, var in ds.variables.items():
-        if name not in ("clone", "i", "j", "region", "region_annuli", "annulus"):
+        if name not in ("clone", "clone_other", "i", "j", "region", "region_annuli", "annulus"):
             assert var.attrs.get("units"), name
         assert var.attrs.get("long_name"), name
     assert ds.active_density.attrs["units"] == "1/node diameter^2"
@@ -294,3 +302,26 @@ def test_appending_equals_building_at_once(disk_run):
 def test_no_observations_is_an_error(disk_run):
     with pytest.raises(ValueError, match="at least one"):
         observations_to_dataset([], disk_run[0], seed=1)
+
+
+def test_interface_and_mixing_follow_the_contact_counts(disk_run):
+    cfg, obs, _, _ = disk_run
+    ds = observations_to_dataset(obs, cfg, seed=2)
+    for k, o in enumerate(obs):
+        c = np.asarray(o["contacts"])
+        np.testing.assert_array_equal(c, c.T)
+        alive = np.asarray(o["alive"], dtype=float)
+        x = alive / alive.sum()
+        unlike = c[0, 1]
+        assert ds.interface_per_cell[k] == pytest.approx(unlike / alive.sum(), rel=1e-12)
+        total = c[0, 0] + c[1, 1] + unlike
+        if total == 0:
+            assert np.isnan(ds.contact_mixing[k])
+            continue
+        mixing = unlike / total / (1 - (x**2).sum())
+        assert ds.contact_mixing[k] == pytest.approx(mixing, rel=1e-12)
+    # labels are drawn independently of position (protocol random-labels): mixed clones,
+    # contact_mixing = 1 up to the sampling error of the few hundred contacts
+    total = int(np.triu(obs[-1]["contacts"]).sum())
+    assert total > 200
+    assert float(ds.contact_mixing[-1]) == pytest.approx(1.0, abs=4 / np.sqrt(total))

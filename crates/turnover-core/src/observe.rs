@@ -34,6 +34,9 @@ pub struct Observation {
     pub virial_wall: Tensor,
     /// Sum over nodes of |F_wall| (disk; zero otherwise).
     pub wall_force: f64,
+    /// Contacting node pairs (each once) between two alive cells, by clone: entry
+    /// `k * n_clones + l` counts the pairs of a clone-k node and a clone-l node, symmetric.
+    pub contacts: Vec<u64>,
     /// Equal-area annuli (disk only).
     pub annuli: Option<Annuli>,
 }
@@ -82,6 +85,7 @@ pub fn collect(inp: &ObserveInput) -> Observation {
         virial_backbone: [[0.0; 2]; 2],
         virial_wall: [[0.0; 2]; 2],
         wall_force: 0.0,
+        contacts: vec![0; n_clones * n_clones],
         annuli: None,
     };
     for i in 0..c.len() {
@@ -112,7 +116,18 @@ pub fn collect(inp: &ObserveInput) -> Observation {
             let (x, y) = (inp.nodes[a], inp.nodes[b]);
             let d = inp.domain.min_image([x[0] - y[0], x[1] - y[1]]);
             let r2 = d[0] * d[0] + d[1] * d[1];
-            if r2 >= contact * contact || r2 == 0.0 {
+            if r2 >= contact * contact {
+                continue;
+            }
+            let (i, j) = (a / 2, b / 2);
+            if i != j && c.alive[i] && c.alive[j] {
+                let (k, l) = (c.clone[i] as usize, c.clone[j] as usize);
+                o.contacts[k * n_clones + l] += 1;
+                if k != l {
+                    o.contacts[l * n_clones + k] += 1;
+                }
+            }
+            if r2 == 0.0 {
                 continue; // coincident nodes have r = 0: no virial
             }
             let r = r2.sqrt();

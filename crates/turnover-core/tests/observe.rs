@@ -98,3 +98,33 @@ fn wall_force_and_its_virial() {
     assert!((o.wall_force - 2.0 * f01()).abs() < 1e-12);
     assert!((o.virial_wall[0][0] + 2.0 * rho * f01()).abs() < 1e-12, "x F_wall = -rho |F|");
 }
+
+#[test]
+fn contacts_equal_an_all_pairs_count() {
+    for (kind, size) in [(GeometryKind::Periodic2d, 12.0), (GeometryKind::Disk, 8.0), (GeometryKind::Periodic1d, 60.0)]
+    {
+        let cfg = config(kind, size, &[-5.0, 2.0, 20.0]).resolve().unwrap();
+        let domain = Domain::from_geometry(&cfg.geometry);
+        let cells = random_cells(&domain, 150, 5, 0.0, 3);
+        let mut sim = Simulation::from_cells(cfg.clone(), 1, 0.0, cells).unwrap();
+        let o = sim.observe();
+        let c = sim.cells();
+        let x = nodes(c, kind == GeometryKind::Periodic1d);
+        let mut expected = [0u64; 9];
+        for a in 0..x.len() {
+            for b in a + 1..x.len() {
+                let (i, j) = (a / 2, b / 2);
+                let d = domain.min_image([x[a][0] - x[b][0], x[a][1] - x[b][1]]);
+                if i != j && c.alive[i] && c.alive[j] && d[0] * d[0] + d[1] * d[1] < 1.0 {
+                    let (k, l) = (c.clone[i] as usize, c.clone[j] as usize);
+                    expected[k * 3 + l] += 1;
+                    if k != l {
+                        expected[l * 3 + k] += 1;
+                    }
+                }
+            }
+        }
+        assert!(expected.iter().sum::<u64>() > 50, "{kind:?}: a dense enough state");
+        assert_eq!(o.contacts, expected, "{kind:?}");
+    }
+}

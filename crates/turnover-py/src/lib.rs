@@ -382,6 +382,7 @@ impl Engine {
 
     fn observe<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let o = self.run(|sim| Ok(sim.observe()))?;
+        let n_clones = o.alive.len();
         let d = PyDict::new(py);
         let as_i64 = |v: Vec<u64>| v.into_iter().map(|x| x as i64).collect::<Vec<_>>();
         let tensor = |t: [[f64; 2]; 2]| Array2::from_shape_fn((2, 2), |(p, q)| t[p][q]);
@@ -396,6 +397,8 @@ impl Engine {
         d.set_item("virial_backbone", tensor(o.virial_backbone).into_pyarray(py))?;
         d.set_item("virial_wall", tensor(o.virial_wall).into_pyarray(py))?;
         d.set_item("wall_force", o.wall_force)?;
+        let contacts = Array2::from_shape_vec((n_clones, n_clones), as_i64(o.contacts)).expect("n_clones^2");
+        d.set_item("contacts", contacts.into_pyarray(py))?;
         if let Some(a) = o.annuli {
             let n_a = a.virial.len();
             let n_c = a.alive.len() / n_a.max(1);

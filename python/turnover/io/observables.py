@@ -88,6 +88,10 @@ def observations_to_dataset(
     virial_contact = stack("virial_contact", np.float64)
     virial_backbone = stack("virial_backbone", np.float64)
     virial = virial_contact + virial_backbone
+    contacts = stack("contacts", np.int64)  # (time, clone, clone_other), symmetric
+    all_contacts = np.triu(contacts).sum(axis=(1, 2))
+    unlike = all_contacts - np.trace(contacts, axis1=1, axis2=2)
+    shares = _ratio(alive, alive.sum(axis=1, keepdims=True))
 
     tc, tij = ("time", "clone"), ("time", "i", "j")
     variables: dict[str, tuple[tuple[str, ...], np.ndarray, str, str]] = {
@@ -136,6 +140,26 @@ def observations_to_dataset(
             pressure_units,
             "virial pressure (sum of r.F over contacts + sum of b f_s over cells) / (D A)",
         ),
+        "contacts": (
+            ("time", "clone", "clone_other"),
+            contacts,
+            "1",
+            "contacting node pairs between alive cells of the two clones (symmetric)",
+        ),
+        "interface_per_cell": (
+            ("time",),
+            _ratio(unlike, alive.sum(axis=1)),
+            "1",
+            "contacting node pairs between alive cells of different clones per alive cell "
+            "(coarsening: falls as same-clone patches grow)",
+        ),
+        "contact_mixing": (
+            ("time",),
+            _ratio(_ratio(unlike, all_contacts), 1.0 - (shares**2).sum(axis=1)),
+            "1",
+            "share of unlike-clone contacts over its value for randomly mixed clones, "
+            "1 - sum_k x_k^2 (1 = mixed, 0 = fully segregated)",
+        ),
         "stress_contact": (
             tij,
             -virial_contact / area,
@@ -164,6 +188,7 @@ def observations_to_dataset(
             np.array([c["degradation_factor"] for c in clones], dtype=np.float64),
             {"units": "1", "long_name": "degradation factor E of the clone"},
         ),
+        "clone_other": ("clone_other", [c["name"] for c in clones], {"long_name": "clone name"}),
         "i": ("i", ["x", "y"], {"long_name": "tensor row component"}),
         "j": ("j", ["x", "y"], {"long_name": "tensor column component"}),
     }
