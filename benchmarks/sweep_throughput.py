@@ -1,15 +1,15 @@
 """Throughput of a sweep: realisations per hour, run one after the other and on a local cluster.
 
-Runs a study (default: the quick 2D preset of examples/study-2d.toml) once with
-``scheduler="synchronous"`` (one run at a time, in this process) and once on a LocalCluster of
-each given worker count, and prints for each: wall time, realisations per hour, node-steps per
-second of the whole sweep (from the cells present at each observation), the mean wall time of
-a run, the peak memory of a worker process and the disk of a run directory. ``--probe`` runs a
-paper-size probe instead: two realisations of the 50 x 50 box grown from density 0.3 for
-150 time units and then run for 10 more, the node-steps/s and memory of a full-size run.
-``--memory`` measures the memory of one paper-size 2D run in one process: after the imports
-of a worker, with the engine at homeostasis, and with the 1201 observations of a full run
-turned into a Dataset and written.
+Runs a study (default: the quick 2D preset of python/turnover/data/studies/periodic-2d.toml)
+once with ``scheduler="synchronous"`` (one run at a time, in this process) and once on a
+LocalCluster of each given worker count, and prints for each: wall time, realisations per hour,
+node-steps per second of the whole sweep (from the cells present at each observation), the mean
+wall time of a run, the peak memory of a worker process and the disk of a run directory.
+``--probe`` runs a paper-size probe instead: two realisations of the 50 x 50 box grown from
+density 0.3 for 150 time units and then run for 10 more, the node-steps/s and memory of a
+full-size run. ``--memory`` measures the memory of one paper-size 2D run in one process: after
+the imports of a worker, with the engine at homeostasis, and with the 1201 observations of a
+full run turned into a Dataset and written.
 
     .venv/bin/python benchmarks/sweep_throughput.py [--study FILE] [--scale quick]
         [--workers 2] [--probe] [--memory]
@@ -125,7 +125,8 @@ def memory() -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--study", default=str(ROOT / "examples" / "study-2d.toml"))
+    studies = ROOT / "python" / "turnover" / "data" / "studies"
+    parser.add_argument("--study", default=str(studies / "periodic-2d.toml"))
     parser.add_argument("--scale", default="quick")
     parser.add_argument("--workers", type=int, nargs="+", default=[2])
     parser.add_argument("--probe", action="store_true", help="the 50 x 50 probe instead")

@@ -1,7 +1,7 @@
 """Run a turnover study on a Slurm cluster, with dask-jobqueue starting the Dask workers as jobs.
 
     pip install "turnover[slurm]"     # turnover with dask-jobqueue (or: pip install dask-jobqueue)
-    python examples/slurm_sweep.py examples/study-2d.toml --out /scratch/$USER/studies/2d \\
+    python examples/slurm_sweep.py python/turnover/data/studies/periodic-2d.toml --out /scratch/$USER/studies/2d \\
         --partition compute --account myproject --jobs 10 --cores 32 --walltime 24:00:00
 
 Run it on the login node (or in a small, long job of its own): this process is the Dask
@@ -35,7 +35,7 @@ import dask
 
 def main() -> int:
     parser = argparse.ArgumentParser(description="Run a turnover study on Slurm.")
-    parser.add_argument("study", help="the study file (TOML), e.g. examples/study-2d.toml")
+    parser.add_argument("study", help="the study file (TOML), e.g. python/turnover/data/studies/periodic-2d.toml")
     parser.add_argument("--out", required=True, help="study directory on a shared file system")
     parser.add_argument("--scale", choices=["quick", "paper"], default=None)
     parser.add_argument("--resume", action="store_true", help="continue the study in --out")

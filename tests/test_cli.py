@@ -1,30 +1,75 @@
-"""The `turnover` command: --version, `demo` end to end at the quick scale, `run` and `info`."""
+"""The `turnover` command: --version, `demo` and `figures` end to end on tiny studies, `run`
+and `info`."""
 
 from __future__ import annotations
 
 import csv
+import io
+import json
 import re
+import shutil
 import subprocess
 import sys
+from pathlib import Path
 
-import numpy as np
 import pytest
 from click.testing import CliRunner
 
 import turnover
 from conftest import TINY_TOML, assert_datasets_equal
-from turnover import Config
-from turnover.cli import QUICK, demo_config, main
+from turnover.cli import main
 from turnover.io.observables import read_observables
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
 
+TINY_STUDY = """\
+[study]
+name = "tiny-{kind}"
+seed = 3
+degradation_factors = [-20, 0, 2, 5, 20]
+pairs = [[20, 0], [2, -20], [20, 5], [0, 0]]
+realisations = 1
+homeostasis = true
+
+[scale.quick]
+run.final_time = 20.0
+
+[geometry]
+{geometry}
+
+[run]
+equilibration_time = 10.0
+final_time = 100.0
+
+[observe]
+every = 1.0
+snapshot_every = 5.0
+annulus_count = 3
+"""
+
+
+def tiny_study(directory, kind: str):
+    geometry = {
+        "periodic-2d": 'kind = "periodic-2d"\nsize = [6.0, 6.0]',
+        "disk": 'kind = "disk"\nradius = 4.0',
+    }[kind]
+    path = directory / f"{kind}.toml"
+    path.write_text(TINY_STUDY.format(kind=kind, geometry=geometry))
+    return path
+
+
 @pytest.fixture(scope="module")
-def quick_demo(tmp_path_factory):
-    out = tmp_path_factory.mktemp("demo") / "out"
-    result = CliRunner().invoke(main, ["demo", "--quick", "--out", str(out)])
-    return out, result
+def tiny_demo(tmp_path_factory):
+    """The demo's whole chain on two tiny studies (2D box and disk, t = -10 to 20)."""
+    root = tmp_path_factory.mktemp("demo")
+    studies = [tiny_study(root, "periodic-2d"), tiny_study(root, "disk")]
+    out = root / "out"
+    args = ["demo", "--out", str(out), "--scheduler", "synchronous"]
+    for s in studies:
+        args += ["--study", str(s)]
+    result = CliRunner().invoke(main, args)
+    return out, args, result
 
 
 def test_version():
@@ -44,86 +89,116 @@ def test_python_dash_m_turnover():
     assert f"turnover, version {turnover.__version__}" in done.stdout
 
 
-def test_quick_demo_writes_its_outputs(quick_demo):
-    out, result = quick_demo
+FIGURES = (
+    "fig1-model-functions",
+    "fig2-snapshot-fitness",
+    "fig3-homeostasis-competition",
+    "alive-fraction",
+    "fig4-confinement-fitness",
+    "fig5-disk-structure",
+    "fig6-pid",
+    "coarsening",
+)
+
+
+def test_demo_runs_the_studies_and_draws_every_figure(tiny_demo):
+    out, _, result = tiny_demo
     assert result.exit_code == 0, result.output
-    assert {p.name for p in out.iterdir()} == {
-        "snapshot.png",
-        "fractions.png",
-        "fractions.csv",
-        "config.toml",
-    }
-    for name in ("snapshot.png", "fractions.png"):
-        assert (out / name).read_bytes()[:8] == PNG
-    assert "node-steps/s" in result.output
-    assert "wall time" in result.output
+    assert (out / "periodic-2d" / "index.json").exists()
+    assert (out / "disk" / "index.json").exists()
+    figures = out / "figures"
+    for name in FIGURES:
+        assert (figures / f"{name}.png").read_bytes()[:8] == PNG, name
+        assert (figures / f"{name}.pdf").read_bytes()[:4] == b"%PDF", name
+        assert f"{name}.png" in result.output
+    movie = next(figures.glob("movie-periodic-2d.*"))
+    assert movie.stat().st_size > 10_000
+    record = json.loads((figures / "figures.json").read_text())
+    assert record["skipped"] == []
+    assert record["turnover_version"] == turnover.__version__
+    assert {Path(w["file"]).name for w in record["written"]} >= {f"{n}.png" for n in FIGURES}
+    assert "not for quantitative claims" in result.output
 
 
-def test_quick_demo_csv_samples_every_5_time_units(quick_demo):
-    out, _ = quick_demo
-    with (out / "fractions.csv").open() as f:
-        rows = list(csv.DictReader(f))
-    times = [float(r["time"]) for r in rows]
-    assert times == pytest.approx(np.arange(-20.0, 20.1, 5.0))  # also during t < 0
-    for r in rows:
-        counts = int(r["count_H"]), int(r["count_L"])
-        assert int(r["total"]) == sum(counts) > 0
-        assert int(r["alive_H"]) <= counts[0]
-        assert int(r["alive_L"]) <= counts[1]
-        assert float(r["fraction_H"]) + float(r["fraction_L"]) == pytest.approx(1.0, abs=2e-6)
-        assert float(r["fraction_H"]) == pytest.approx(counts[0] / sum(counts), abs=1e-6)
-    # the population grows from the sparse fill (density 0.1: 10 cells in the 10 x 10 box)
-    assert int(rows[0]["total"]) == 10
-    assert int(rows[-1]["total"]) > 30
+def test_demo_tables_follow_from_the_runs(tiny_demo):
+    out, _, _ = tiny_demo
+    pairs = list(
+        csv.DictReader(io.StringIO((out / "figures" / "pairs-periodic-2d.csv").read_text()))
+    )
+    assert [(float(r["E_H"]), float(r["E_L"])) for r in pairs] == [
+        (20.0, 0.0),
+        (2.0, -20.0),
+        (20.0, 5.0),
+        (0.0, 0.0),
+    ]
+    run = read_observables(out / "periodic-2d" / "runs" / "H=20,L=0" / "r0000" / "observables.nc")
+    assert float(pairs[0]["fitness"]) == pytest.approx(float(run.fitness.sel(clone="H")[-1]))
+    text = (out / "figures" / "homeostasis-periodic-2d.csv").read_text()
+    homeostasis = list(csv.DictReader(io.StringIO(text)))
+    assert [float(r["E"]) for r in homeostasis] == [-20.0, 0.0, 2.0, 5.0, 20.0]
+    for r in homeostasis:  # the theory column is 1 / (1 + k_death / k_deg(E))
+        expected = turnover.analysis.active_fraction(float(r["E"]))
+        assert float(r["alive_fraction_theory"]) == pytest.approx(expected, rel=1e-12)
 
 
-def test_quick_demo_config_is_the_resolved_quick_config(quick_demo):
-    out, _ = quick_demo
-    written = Config.from_toml(out / "config.toml")
-    assert written == demo_config().with_values(QUICK)
-    assert (out / "config.toml").read_text().startswith(f"# turnover {turnover.__version__}")
-
-
-def test_existing_directory_is_refused_without_overwrite(quick_demo):
-    out, _ = quick_demo
-    before = (out / "fractions.csv").read_bytes()
-    result = CliRunner().invoke(main, ["demo", "--quick", "--out", str(out)])
-    assert result.exit_code != 0
-    assert "--overwrite" in result.output
-    assert "Traceback" not in result.output
-    assert isinstance(result.exception, SystemExit)
-    assert (out / "fractions.csv").read_bytes() == before
-
-
-def test_overwrite_reruns_identically(quick_demo):
-    out, _ = quick_demo
-    before = (out / "fractions.csv").read_bytes()
-    result = CliRunner().invoke(main, ["demo", "--quick", "--overwrite", "--out", str(out)])
+def test_demo_rerun_continues_and_redraws(tiny_demo):
+    out, args, _ = tiny_demo
+    before = (out / "figures" / "pairs-disk.csv").read_bytes()
+    result = CliRunner().invoke(main, args)
     assert result.exit_code == 0, result.output
-    assert (out / "fractions.csv").read_bytes() == before  # deterministic
+    assert "0 computed now" in result.output or "computed" not in result.output
+    assert (out / "figures" / "pairs-disk.csv").read_bytes() == before
 
 
-def test_config_error_is_one_line_without_traceback(tmp_path):
-    bad = tmp_path / "bad.toml"
-    bad.write_text('[[clones]]\nname = "H"\ndegradation_factor = 0.0\n[model]\ngrowth_rte = 1\n')
-    result = CliRunner().invoke(main, ["demo", "--config", str(bad), "--out", str(tmp_path / "o")])
+def test_figures_reports_what_a_partial_study_cannot_support(tiny_demo, tmp_path):
+    out, _, _ = tiny_demo
+    partial = tmp_path / "partial"
+    shutil.copytree(out / "periodic-2d", partial)
+    (partial / "runs" / "H=20,L=5" / "r0000" / "status.json").unlink()
+    result = CliRunner().invoke(main, ["figures", str(partial), "--out", str(tmp_path / "f")])
+    assert result.exit_code == 0, result.output
+    assert "1 of 4 competition runs have not finished" in result.output
+    assert "skipped fig4-confinement-fitness.png: needs a disk study" in result.output
+    assert "skipped fig5-disk-structure.png: needs a disk study" in result.output
+    assert (tmp_path / "f" / "fig3-homeostasis-competition.png").exists()
+    record = json.loads((tmp_path / "f" / "figures.json").read_text())
+    assert {s["item"] for s in record["skipped"]} >= {"fig4-confinement-fitness.png"}
+
+
+def test_figures_of_a_directory_that_is_no_study(tmp_path):
+    result = CliRunner().invoke(main, ["figures", str(tmp_path), "--out", str(tmp_path / "f")])
     assert result.exit_code == 1
-    assert "growth_rte" in result.output
+    assert "not a turnover study directory" in result.output
+    assert "Traceback" not in result.output
+
+
+def test_demo_study_error_is_one_line_without_traceback(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text('[study]\nname = "x"\nseed = 1\ndegradation_factors = [0]\nrealisatons = 2\n')
+    result = CliRunner().invoke(
+        main, ["demo", "--study", str(bad), "--scale", "paper", "--out", str(tmp_path / "o")]
+    )
+    assert result.exit_code == 1
+    assert "realisatons" in result.output
     assert "Traceback" not in result.output
     assert len(result.output.strip().splitlines()) == 1
-    missing = CliRunner().invoke(
-        main, ["demo", "--config", str(tmp_path / "none.toml"), "--out", str(tmp_path / "o")]
-    )
-    assert missing.exit_code == 1
-    assert "none.toml" in missing.output
 
 
 def test_installed_command_reports_errors_without_traceback(tmp_path):
     """The real process: exit status and stderr, as a user sees them."""
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "x").write_text("keep")
+    (tmp_path / "c.toml").write_text(TINY_TOML)
     done = subprocess.run(
-        [sys.executable, "-m", "turnover", "demo", "--quick", "--out", str(tmp_path / "full")],
+        [
+            sys.executable,
+            "-m",
+            "turnover",
+            "run",
+            str(tmp_path / "c.toml"),
+            "--out",
+            str(tmp_path / "full"),
+        ],
         capture_output=True,
         text=True,
         check=False,

@@ -13,7 +13,6 @@ from hypothesis import strategies as st
 import turnover
 from conftest import two_clones
 from turnover import Config, ConfigError, _core
-from turnover.cli import demo_config
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -236,9 +235,8 @@ def test_pickle_round_trip():
     assert pickle.loads(pickle.dumps(cfg)) == cfg
 
 
-def test_example_and_packaged_demo_config_are_the_same():
+def test_example_config():
     example = Config.from_toml(ROOT / "examples" / "quick-competition-2d.toml")
-    assert example == demo_config()
     assert example.geometry == {"kind": "periodic-2d", "size": [20.0, 20.0]}
     assert [(c["name"], c["degradation_factor"]) for c in example.clones] == [
         ("H", 20.0),

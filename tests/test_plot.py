@@ -9,8 +9,8 @@ import pytest
 from matplotlib.image import imread
 
 from conftest import two_clones
-from turnover import Config, State
-from turnover.plot import _periodic_images, clone_color, clone_fractions, snapshot
+from turnover import Config, Simulation, State
+from turnover.plot import _periodic_images, clone_color, clone_fractions, save_figure, snapshot
 
 GEOMETRIES = {
     "periodic-2d": {"kind": "periodic-2d", "size": [10.0, 10.0]},
@@ -96,3 +96,27 @@ def test_clone_fractions(tmp_path):
     # all cells gone at one time: that point is left out, no error
     counts[3] = 0
     clone_fractions(times, counts, ["H", "L"], tmp_path / "h.png")
+
+
+def test_snapshot_by_orientation_with_a_wall_zoom(tmp_path):
+    cfg = Config(
+        geometry={"kind": "disk", "radius": 6.0},
+        clones=[{"name": "H", "degradation_factor": 20.0}],
+        run={"equilibration_time": 5.0},
+    )
+    sim = Simulation(cfg, seed=2)
+    sim.run(until=0.0)
+    path = snapshot(sim.state(), cfg, tmp_path / "o.png", color_by="orientation", zoom_wall=True)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    with pytest.raises(ValueError, match="color_by"):
+        snapshot(sim.state(), cfg, tmp_path / "x.png", color_by="clones")
+
+
+def test_save_figure_writes_png_and_pdf(tmp_path):
+    from matplotlib.figure import Figure
+
+    fig = Figure()
+    fig.add_subplot().plot([0, 1], [1, 0])
+    path = save_figure(fig, tmp_path / "f.png", pdf=True)
+    assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (tmp_path / "f.pdf").read_bytes()[:4] == b"%PDF"

@@ -226,7 +226,15 @@ def test_a_disk_run_writes_annuli_and_a_centred_box(tmp_path):
     )
     out = turnover.run(cfg, tmp_path / "disk", progress=False)
     ds = read_observables(out / "observables.nc")
-    assert dict(ds.sizes) == {"time": 3, "clone": 1, "i": 2, "j": 2, "annulus": 4, "region": 2}
+    assert dict(ds.sizes) == {
+        "time": 3,
+        "clone": 1,
+        "clone_other": 1,
+        "i": 2,
+        "j": 2,
+        "annulus": 4,
+        "region": 2,
+    }
     assert list(ds.region.values) == ["bulk", "wall"]
     with gsd.hoomd.open(out / "trajectory.gsd") as traj:
         assert len(traj) == 2

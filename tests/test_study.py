@@ -14,7 +14,7 @@ from turnover import Config, ConfigError, Study, StudyError
 from turnover.cli import main
 from turnover.study import realisation_seed
 
-EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+STUDIES = Path(__file__).resolve().parent.parent / "python" / "turnover" / "data" / "studies"
 PAPER_E = [-20.0, -10.0, -5.0, -2.0, 0.0, 2.0, 5.0, 10.0, 20.0]
 
 BASE = """\
@@ -45,8 +45,8 @@ def with_study_keys(lines: str) -> str:
 
 
 def test_the_paper_studies_at_both_scales():
-    for name, realisations in (("1d", 100), ("2d", 100), ("disk", 1000)):
-        paper = Study.from_toml(EXAMPLES / f"study-{name}.toml")
+    for name, realisations in (("periodic-1d", 100), ("periodic-2d", 100), ("disk", 1000)):
+        paper = Study.from_toml(STUDIES / f"{name}.toml")
         assert paper.scale == "paper"
         pairs = [p for p in paper.points if p.kind == "competition"]
         homeostasis = [p for p in paper.points if p.kind == "homeostasis"]
@@ -57,7 +57,7 @@ def test_the_paper_studies_at_both_scales():
         cfg = pairs[0].config
         assert cfg.run["final_time"] == 5000.0
         assert cfg.run["equilibration_time"] == 1000.0
-        quick = Study.from_toml(EXAMPLES / f"study-{name}.toml", scale="quick")
+        quick = Study.from_toml(STUDIES / f"{name}.toml", scale="quick")
         assert quick.scale == "quick"
         assert len(quick) == 4 * 2 + 9
         assert [p.label for p in quick.points if p.kind == "competition"] == [
@@ -130,7 +130,7 @@ def test_seed_derivation_is_stable():
     text = "turnover-study-seed-v1\n2025\nH=20,L=0\n0"
     by_hand = int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "big") >> 1
     assert by_hand == 3623122110867835611
-    paper = Study.from_toml(EXAMPLES / "study-2d.toml")
+    paper = Study.from_toml(STUDIES / "periodic-2d.toml")
     r = paper.realisation("H=20,L=0", 0)
     assert r.seed == 3623122110867835611
     assert r.config().run["seed"] == r.seed

@@ -346,7 +346,15 @@ def test_load_study_stacks_runs_lazily(local_cluster, tiny_toml):
     ds = turnover.load_study(local_cluster)
     assert ds.attrs["kind"] == "competition"
     assert ds.attrs["study"] == "tiny"
-    assert dict(ds.sizes) == {"point": 2, "realisation": 2, "time": 6, "clone": 2, "i": 2, "j": 2}
+    assert dict(ds.sizes) == {
+        "point": 2,
+        "realisation": 2,
+        "time": 6,
+        "clone": 2,
+        "clone_other": 2,
+        "i": 2,
+        "j": 2,
+    }
     assert ds.fitness.dims == ("point", "realisation", "time", "clone")
     assert isinstance(ds.fitness.data, dask.array.Array)
     assert isinstance(ds.count_total.data, dask.array.Array)

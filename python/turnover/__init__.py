@@ -12,7 +12,7 @@ the Python workflow around it::
     turnover.run(cfg, out="runs/h-vs-l", seed=7)   # a run directory: observables.nc, ...
 
     from turnover.sweep import sweep               # a study: every realisation a Dask task
-    sweep("examples/study-2d.toml", "studies/2d", scale="quick")
+    sweep("python/turnover/data/studies/periodic-2d.toml", "studies/2d", scale="quick")
     ds = turnover.load_study("studies/2d")         # one lazy Dataset over (point, realisation)
 """
 

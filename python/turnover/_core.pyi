@@ -111,7 +111,8 @@ class Engine:
         (float64: sums of F_int); (2, 2) tensors virial_contact (sum over contacting node pairs
         of r (x) F), virial_backbone (sum of b f_s e (x) e), virial_wall (sum of x (x) F_wall);
         wall_force (sum of |F_wall|); contacts (n_clones, n_clones) int64, contacting node pairs
-        between alive cells by clone (symmetric; a pair of one clone counted once). In the disk also: annulus_edges (n_a + 1,), and per annulus
+        between alive cells by clone (symmetric; a pair of one clone counted once). In the
+        disk also: annulus_edges (n_a + 1,), and per annulus
         (n_a,) or (n_a, n_clones): annulus_alive, annulus_dead (area-weighted counts),
         annulus_virial (area-weighted virial shares), annulus_backbone_force_alive,
         annulus_nematic (sum of w phi), annulus_weight (sum of w)."""

@@ -6,7 +6,8 @@
     turnover info DIR
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
                    [--resume] [--quiet]
-    turnover demo --out DIR [--quick] [--overwrite] [--seed N] [--config FILE]
+    turnover demo --out DIR [--study FILE]... [--scale S] [--workers N] [--overwrite]
+    turnover figures STUDY_DIR... --out DIR [--pid-permutations N] [--pid-times N]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
 read) print one line and exit with status 1, without a traceback; Ctrl-C exits with 130.
@@ -14,32 +15,17 @@ read) print one line and exit with status 1, without a traceback; Ctrl-C exits w
 
 from __future__ import annotations
 
-import csv
-import io
-import math
+import shutil
 import time
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
 import click
-import numpy as np
 from tqdm import tqdm
 
 from turnover import __version__
-from turnover._atomic import atomic_write
 from turnover._core import CheckpointError, ConfigError, SimulationError
-from turnover.config import Config
-from turnover.simulation import Simulation
-
-#: Time between two samples of the clone counts, in time units.
-DEMO_SAMPLE_EVERY = 5.0
-#: What `--quick` changes in the demo config (used by the tests; about a second of compute).
-QUICK = {
-    "geometry.size": [10.0, 10.0],
-    "run.equilibration_time": 20.0,
-    "run.final_time": 20.0,
-}
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -48,10 +34,11 @@ def main() -> None:
     """turnover: competition of growing, dividing and dying dumbbell cells.
 
     \b
-    turnover demo --out demo-output --quick   try it (seconds)
+    turnover demo --out demo-output          the whole chain at quick scale (minutes)
     turnover run CONFIG.toml --out DIR        one realisation into a run directory
     turnover info DIR                         what a run or study directory holds
     turnover sweep STUDY.toml --out DIR       every realisation of a study, on Dask
+    turnover figures STUDY_DIR... --out DIR   the paper's figures from saved studies
 
     Errors in the input print one line and exit with status 1; Ctrl-C exits with 130 and
     leaves DIR resumable with --resume. Documentation: bash scripts/docs.sh
@@ -305,133 +292,166 @@ class _one_line_errors:
         return False
 
 
-def demo_config() -> Config:
-    """The demo config shipped with the package (= examples/quick-competition-2d.toml)."""
-    text = resources.files("turnover").joinpath("data", "demo.toml").read_text(encoding="utf-8")
-    return Config.from_toml_text(text, source="turnover/data/demo.toml")
+#: The studies of `turnover demo`, shipped in the package (python/turnover/data/studies).
+DEMO_STUDIES = ("periodic-1d", "periodic-2d", "disk")
 
 
-@main.command(short_help="The demo: H (E = 20) against L (E = 0), with figures.")
+def packaged_study(name: str) -> Path:
+    """The path of one of the paper's study files shipped with the package."""
+    path = Path(str(resources.files("turnover").joinpath("data", "studies", f"{name}.toml")))
+    if not path.is_file():
+        raise click.ClickException(f"no packaged study {name!r}; allowed {', '.join(DEMO_STUDIES)}")
+    return path
+
+
+@main.command(short_help="The demo: quick studies in 1D, 2D and the disk, and every figure.")
 @click.option(
     "--out",
     "out",
     required=True,
     type=click.Path(file_okay=False, path_type=Path),
-    help="Directory for snapshot.png, fractions.png, fractions.csv and config.toml.",
+    help="Directory: one study directory per geometry, and figures/.",
 )
-@click.option("--quick", is_flag=True, help="A 10 x 10 box from t = -20 to 20 (seconds).")
-@click.option("--overwrite", is_flag=True, help="Write into an existing non-empty directory.")
-@click.option("--seed", type=click.IntRange(min=0), default=None, help="Override run.seed.")
 @click.option(
-    "--config",
-    "config_path",
+    "--study",
+    "studies",
+    multiple=True,
     type=click.Path(dir_okay=False, path_type=Path),
-    default=None,
-    help="Run this TOML config instead of the built-in demo config.",
+    help="Run this study file instead of the packaged ones (repeatable).",
 )
+@click.option(
+    "--scale",
+    type=click.Choice(["quick", "paper"]),
+    default="quick",
+    show_default=True,
+    help="The studies' [scale.quick] values, or the paper's (days to months of compute).",
+)
+@click.option(
+    "--scheduler",
+    default=None,
+    metavar="ADDRESS",
+    help="As for turnover sweep: a Dask scheduler, or 'synchronous'. Default: a local cluster.",
+)
+@click.option(
+    "--workers",
+    type=click.IntRange(min=1),
+    default=None,
+    help="Worker processes of the local cluster (default: the cores).",
+)
+@click.option("--overwrite", is_flag=True, help="Delete the demo's study directories first.")
 def demo(
-    out: Path, quick: bool, overwrite: bool, seed: int | None, config_path: Path | None
+    out: Path,
+    studies: tuple[Path, ...],
+    scale: str,
+    scheduler: str | None,
+    workers: int | None,
+    overwrite: bool,
 ) -> None:
-    """H (E = 20) against L (E = 0) in a 20 x 20 periodic box from t = -200 to 500
-    (examples/quick-competition-2d.toml), or the config of --config.
+    """Run the quick studies and draw every figure: the whole chain, in minutes.
 
-    Samples the clone counts every 5 time units from the random fill at t = -T_eq to t_f and
-    writes a snapshot of the final state, the clone fractions over time (PNG and CSV) and the
-    resolved config.
+    \b
+    Runs the paper's three studies (python/turnover/data/studies: 1D ring, 2D periodic box,
+    disk) at their quick scale: homeostasis for every E and four informative pairs (20 vs 0,
+    2 vs -20, 20 vs 5, 0 vs 0), 2 realisations each, in small domains from t = -100 to 200;
+    then `turnover figures` on them. A rerun continues: finished runs are skipped.
+
+    The quick scale is for seeing the pipeline work, not for quantitative claims: the domains
+    are small, the runs short and the ensembles tiny.
     """
-    try:
-        _demo(out, quick=quick, overwrite=overwrite, seed=seed, config_path=config_path)
-    except (ConfigError, CheckpointError, SimulationError, OSError) as e:
-        raise click.ClickException(str(e)) from None
-
-
-def _demo(
-    out: Path, *, quick: bool, overwrite: bool, seed: int | None, config_path: Path | None
-) -> None:
-    from turnover import plot  # matplotlib is slow to import; only the demo needs it
+    from turnover.figures import make_figures
+    from turnover.study import Study
+    from turnover.sweep import sweep
 
     began = time.perf_counter()
-    cfg = demo_config() if config_path is None else Config.from_toml(config_path)
-    if quick:
-        cfg = cfg.with_values(QUICK)
-    if seed is not None:
-        cfg = cfg.with_values({"run.seed": seed})
-    if out.exists() and any(out.iterdir()) and not overwrite:
-        raise click.ClickException(
-            f"{out} exists and is not empty; pass --overwrite to write into it"
-        )
+    files = list(studies) or [packaged_study(name) for name in DEMO_STUDIES]
     out.mkdir(parents=True, exist_ok=True)
-
-    sim = Simulation(cfg)
-    clone_names = [c["name"] for c in cfg.clones]
-    start, final = sim.time, float(cfg.run["final_time"])
-    samples = math.floor((final - start) / DEMO_SAMPLE_EVERY + 1e-9)
-    sample_times = [start + k * DEMO_SAMPLE_EVERY for k in range(samples + 1)]
-    if sample_times[-1] < final - 1e-9:
-        sample_times.append(final)
-
-    rows = []
-    node_steps = 0
-    wall = time.perf_counter()
-    with tqdm(total=final - start, unit="t", desc="demo", dynamic_ncols=True) as bar:
-        for t in sample_times:
-            steps_before, nodes = sim.step, 2 * sim.cell_count
-            sim.run(until=t)
-            node_steps += nodes * (sim.step - steps_before)
-            counts = sim.observe()
-            rows.append((sim.time, counts["alive"], counts["dead"]))
-            bar.update(sim.time - start - bar.n)
-            bar.set_postfix_str(f"t = {sim.time:.0f}, {sim.cell_count} cells", refresh=False)
-    wall = time.perf_counter() - wall
-
-    times = np.array([r[0] for r in rows])
-    alive = np.array([r[1] for r in rows], dtype=np.int64)
-    dead = np.array([r[2] for r in rows], dtype=np.int64)
-    present = alive + dead
-    header = "# turnover " + __version__ + ", seed " + str(sim.seed) + "\n"
-    atomic_write(out / "config.toml", (header + cfg.to_toml()).encode())
-    atomic_write(out / "fractions.csv", _fractions_csv(times, alive, dead, clone_names).encode())
-    plot.clone_fractions(
-        times,
-        present,
-        clone_names,
-        out / "fractions.png",
-        death_rate=float(cfg.model["death_rate"]),
-    )
-    plot.snapshot(sim.state(), cfg, out / "snapshot.png")
-
-    final_counts = dict(zip(clone_names, present[-1].tolist(), strict=True))
+    dirs = []
+    with _one_line_errors(out, hint=f"continue with: turnover demo --out {out}"):
+        for path in files:
+            study = Study.from_toml(path, scale=scale)
+            target = out / path.stem
+            if overwrite and (target / "index.json").exists():
+                shutil.rmtree(target)
+            click.echo(f"{study.name}: {len(study)} runs at the {scale} scale into {target}")
+            result = sweep(
+                study,
+                target,
+                scheduler=scheduler,
+                workers=workers,
+                resume=(target / "index.json").exists(),
+            )
+            if result.failed:
+                run_id, error = next(iter(result.failed.items()))
+                raise click.ClickException(f"{target}: run {run_id} failed: {error}")
+            dirs.append(target)
+        simulated = time.perf_counter() - began
+        click.echo("analysing and drawing the figures")
+        report = make_figures(dirs, out / "figures", progress=None)
+    _print_report(report)
     click.echo(
-        f"t = {start:g} to {sim.time:g}: {sim.step} steps, {sim.cell_count} cells at the end "
-        f"({', '.join(f'{k} {v}' for k, v in final_counts.items())})"
+        f"demo wall time {time.perf_counter() - began:.0f} s ({simulated:.0f} s of studies). "
+        f"Quick scale: for seeing the pipeline work, not for quantitative claims."
     )
-    click.echo(
-        f"simulation wall time {wall:.1f} s, {node_steps / wall:.3g} node-steps/s on "
-        f"{cfg.threads} thread(s); demo wall time {time.perf_counter() - began:.1f} s"
-    )
-    click.echo(f"wrote {out}/snapshot.png, fractions.png, fractions.csv, config.toml")
 
 
-def _fractions_csv(
-    times: np.ndarray, alive: np.ndarray, dead: np.ndarray, clone_names: list[str]
-) -> str:
-    """One row per sample: time, present (alive + dead), alive and fraction per clone."""
-    present = alive + dead
-    total = present.sum(axis=1)
-    buffer = io.StringIO()
-    writer = csv.writer(buffer, lineterminator="\n")
-    writer.writerow(
-        ["time", "total"]
-        + [f"count_{name}" for name in clone_names]
-        + [f"alive_{name}" for name in clone_names]
-        + [f"fraction_{name}" for name in clone_names]
-    )
-    for i, t in enumerate(times):
-        fractions = present[i] / total[i] if total[i] > 0 else [math.nan] * len(clone_names)
-        writer.writerow(
-            [f"{t:.6g}", int(total[i])]
-            + [int(v) for v in present[i]]
-            + [int(v) for v in alive[i]]
-            + [f"{f:.6f}" for f in fractions]
+@main.command(short_help="Draw every figure a set of studies supports.")
+@click.argument(
+    "studies", metavar="STUDY_DIR...", nargs=-1, required=True, type=click.Path(path_type=Path)
+)
+@click.option(
+    "--out",
+    "out",
+    required=True,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Directory for the figures (PNG and PDF), tables (CSV), movie and figures.json.",
+)
+@click.option(
+    "--pid-permutations",
+    type=click.IntRange(min=1),
+    default=200,
+    show_default=True,
+    help="Permutations of each PID null band.",
+)
+@click.option(
+    "--pid-times",
+    type=click.IntRange(min=1),
+    default=40,
+    show_default=True,
+    help="Times at which the PID is computed (evenly spread over t >= 0).",
+)
+def figures(studies: tuple[Path, ...], out: Path, pid_permutations: int, pid_times: int) -> None:
+    """Analyse the studies in STUDY_DIR... (one per geometry, from turnover sweep) and write
+    the paper's figures into DIR, saying what was skipped and why.
+
+    Only saved data is read: observables.nc of every finished run and, for snapshots and the
+    movie, trajectory.gsd. See docs/howto/figures.md for the list of figures.
+    """
+    from turnover.figures import make_figures
+
+    with (
+        _one_line_errors(out, hint="check the study directories"),
+        tqdm(desc="figures", unit=" step", dynamic_ncols=True) as bar,
+    ):
+
+        def step(text: str) -> None:
+            bar.set_postfix_str(text, refresh=False)
+            bar.update(1)
+
+        report = make_figures(
+            studies,
+            out,
+            pid_permutations=pid_permutations,
+            pid_times=pid_times,
+            progress=step,
         )
-    return buffer.getvalue()
+    _print_report(report)
+
+
+def _print_report(report: Any) -> None:
+    for note in report.notes:
+        click.echo(f"note: {note}")
+    click.echo(f"wrote {len(report.written)} files into {report.out}:")
+    for path, seconds in report.written:
+        click.echo(f"  {path.name}" + (f"  ({seconds:.1f} s)" if seconds else ""))
+    for item, reason in report.skipped:
+        click.echo(f"skipped {item}: {reason}")

@@ -12,6 +12,7 @@ import math
 import os
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -22,20 +23,21 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Circle, Patch, Rectangle
 
 from turnover._atomic import atomic_write
+from turnover.analysis.theory import degradation_scale
 from turnover.config import Config
 from turnover.state import State
 
+#: Okabe-Ito (colour-blind safe): blue, vermillion, bluish green, orange, sky blue, reddish
+#: purple, yellow, black. Clone k has colour k in every figure.
 _PALETTE = (
-    "#1f77b4",
-    "#d62728",
-    "#2ca02c",
-    "#ff7f0e",
-    "#9467bd",
-    "#8c564b",
-    "#e377c2",
-    "#17becf",
-    "#bcbd22",
-    "#7f7f7f",
+    "#0072B2",
+    "#D55E00",
+    "#009E73",
+    "#E69F00",
+    "#56B4E9",
+    "#CC79A7",
+    "#F0E442",
+    "#000000",
 )
 _DEAD_TINT = np.array([0.82, 0.82, 0.82])
 #: 1D rings longer than this are drawn as several stacked rows (in node diameters).
@@ -45,11 +47,6 @@ _RING_ROW_LENGTH = 100.0
 def clone_color(index: int) -> tuple[float, float, float]:
     """The colour of clone `index`, the same in every figure."""
     return to_rgb(_PALETTE[index % len(_PALETTE)])
-
-
-def _dead_color(index: int) -> npt.NDArray[np.float64]:
-    """Dead cells: the clone's colour mixed with light grey."""
-    return 0.35 * np.array(clone_color(index)) + 0.65 * _DEAD_TINT
 
 
 def _clone_label(clone: dict[str, object]) -> str:
@@ -64,11 +61,17 @@ def snapshot(
     path: str | os.PathLike[str],
     *,
     title: str | None = None,
+    color_by: str = "clone",
+    zoom_wall: bool = False,
     dpi: int = 150,
 ) -> Path:
     """Draw every cell as its two disks of radius R (``model.node_radius``) at the nodes.
 
-    Colour = clone (legend: name and E); dead cells are drawn lighter, mixed with grey.
+    ``color_by="clone"``: colour = clone (legend: name and E); a dead cell is shaded from its
+    clone's colour (S = 1) to light grey (S = 0) by its degradation scale S(E, g_deg)
+    (paper Fig. 2a). ``color_by="orientation"``: in the disk phi_i = 2 (r_hat . e)^2 - 1
+    (+1 radial, -1 tangential; paper Fig. 5a), elsewhere the backbone angle mod pi; dead
+    cells grey. ``zoom_wall`` (disk) adds an inset magnifying a stretch of the wall.
     Periodic box: node positions wrapped into [0, Lx) x [0, Ly), disks that cross an edge
     drawn on both sides, and the box outlined. Disk: the wall circle of radius R_c. 1D ring:
     a strip of the ring's length, split into stacked rows of 100 for long rings. Lengths in
@@ -83,15 +86,18 @@ def snapshot(
         raise ValueError(
             f"state has clone indices up to {clone.max()}, the config has {len(clones)} clones"
         )
+    if color_by not in ("clone", "orientation"):
+        raise ValueError(f"color_by = {color_by!r}: allowed 'clone' or 'orientation'")
     xy = state.nodes.reshape(2 * n, 2)
-    node_clone = np.repeat(clone, 2)
+    cell_faces, colorbar = _cell_faces(state, config, color_by)
+    node_faces = np.repeat(cell_faces, 2, axis=0)
     node_alive = np.repeat(state.alive, 2)
 
     kind = geometry["kind"]
     if kind == "periodic-2d":
         size = np.asarray(geometry["size"], dtype=np.float64)
         xy, index = _periodic_images(np.mod(xy, size), size, radius)
-        node_clone, node_alive = node_clone[index], node_alive[index]
+        node_faces, node_alive = node_faces[index], node_alive[index]
         aspect = size[1] / size[0]
         fig = Figure(figsize=(7.5, 0.5 + 6.5 * aspect))
     elif kind == "disk":
@@ -110,28 +116,10 @@ def snapshot(
 
     ax = fig.add_subplot()
     ax.set_aspect("equal")
-    faces = np.empty((xy.shape[0], 3))
-    for k in range(len(clones)):
-        own = node_clone == k
-        faces[own & node_alive] = clone_color(k)
-        faces[own & ~node_alive] = _dead_color(k)
-    edges = 0.6 * faces
     # Dead cells first, so that alive cells are drawn on top of them.
     order = np.argsort(node_alive, kind="stable")
-    diameters = np.full(xy.shape[0], 2.0 * radius)
-    ax.add_collection(
-        EllipseCollection(
-            diameters,
-            diameters,
-            np.zeros(xy.shape[0]),
-            units="xy",
-            offsets=xy[order],
-            offset_transform=ax.transData,
-            facecolors=faces[order],
-            edgecolors=edges[order],
-            linewidths=0.3,
-        )
-    )
+    xy, node_faces = xy[order], node_faces[order]
+    _draw_disks(ax, xy, node_faces, radius)
 
     if kind == "periodic-2d":
         ax.add_patch(Rectangle((0, 0), size[0], size[1], fill=False, lw=1.0, ec="0.2"))
@@ -143,6 +131,8 @@ def snapshot(
     elif kind == "disk":
         wall = float(geometry["radius"])
         ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
+        if zoom_wall:
+            _wall_inset(ax, xy, node_faces, radius, wall)
         ax.set_xlim(-wall - radius, wall + radius)
         ax.set_ylim(-wall - radius, wall + radius)
         ax.set_xlabel("x (node diameters)")
@@ -174,15 +164,93 @@ def snapshot(
         title or f"t = {state.time:.1f}: {alive} alive, {n - alive} dead cells ({where})",
         fontsize=10,
     )
-    handles = [
-        Line2D(
-            [], [], marker="o", ls="", mfc=clone_color(k), mec="0.3", ms=8, label=_clone_label(c)
+    if colorbar is not None:
+        mappable, label = colorbar
+        fig.colorbar(mappable, ax=ax, shrink=0.7, label=label)
+    else:
+        handles = [
+            Line2D(
+                [],
+                [],
+                marker="o",
+                ls="",
+                mfc=clone_color(k),
+                mec="0.3",
+                ms=8,
+                label=_clone_label(c),
+            )
+            for k, c in enumerate(clones)
+        ]
+        handles.append(Patch(fc=_DEAD_TINT, ec="0.5", label="dead, shaded by S (grey: S = 0)"))
+        ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
+    return save_figure(fig, path, dpi)
+
+
+def _cell_faces(
+    state: State, config: Config, color_by: str
+) -> tuple[npt.NDArray[np.float64], tuple[Any, str] | None]:
+    """Face colour of each cell, and (mappable, label) for a colour bar or None."""
+    n = len(state)
+    alive = np.asarray(state.alive, dtype=bool)
+    faces = np.empty((n, 3))
+    if color_by == "clone":
+        e = np.array([float(c["degradation_factor"]) for c in config.clones])[state.clone]
+        death = np.where(alive, np.nan, np.asarray(state.death_time, dtype=np.float64))
+        g = (state.time - death) / float(config.model["degradation_time"])
+        scale = np.where(alive, 1.0, degradation_scale(e, np.where(alive, 0.0, g)))
+        base = np.array([clone_color(int(k)) for k in state.clone]).reshape(n, 3)
+        faces[:] = scale[:, None] * base + (1 - scale[:, None]) * _DEAD_TINT
+        return faces, None
+    from matplotlib import colormaps
+    from matplotlib.cm import ScalarMappable
+    from matplotlib.colors import Normalize
+
+    e_axis = np.stack([np.cos(state.angle), np.sin(state.angle)], axis=1).reshape(n, 2)
+    if config.geometry["kind"] == "disk":
+        center = np.asarray(state.center, dtype=np.float64).reshape(n, 2)
+        r_hat = center / np.maximum(np.linalg.norm(center, axis=1, keepdims=True), 1e-12)
+        value = 2 * np.sum(r_hat * e_axis, axis=1) ** 2 - 1
+        cmap, norm = colormaps["PuOr"], Normalize(-1.0, 1.0)
+        label = r"$\phi_i = 2(\hat r\cdot e)^2 - 1$ (+1 radial, -1 tangential)"
+    else:
+        value = np.mod(np.asarray(state.angle, dtype=np.float64), math.pi)
+        cmap, norm = colormaps["twilight"], Normalize(0.0, math.pi)
+        label = "backbone angle mod $\\pi$"
+    faces[:] = cmap(norm(value))[:, :3]
+    faces[~alive] = _DEAD_TINT
+    return faces, (ScalarMappable(norm=norm, cmap=cmap), label)
+
+
+def _draw_disks(ax: Any, xy: npt.NDArray[np.float64], faces: npt.NDArray[np.float64], r: float):
+    diameters = np.full(xy.shape[0], 2.0 * r)
+    ax.add_collection(
+        EllipseCollection(
+            diameters,
+            diameters,
+            np.zeros(xy.shape[0]),
+            units="xy",
+            offsets=xy,
+            offset_transform=ax.transData,
+            facecolors=faces,
+            edgecolors=0.6 * faces,
+            linewidths=0.3,
         )
-        for k, c in enumerate(clones)
-    ]
-    handles.append(Patch(fc=0.35 * 0.5 + 0.65 * _DEAD_TINT, ec="0.5", label="dead (lighter shade)"))
-    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
-    return _save(fig, path, dpi)
+    )
+
+
+def _wall_inset(ax: Any, xy: Any, faces: Any, radius: float, wall: float) -> None:
+    """An inset magnifying the wall around (R_c, 0): a window of a fifth of R_c."""
+    half = max(0.1 * wall, 3 * radius)
+    inset = ax.inset_axes((0.62, 0.62, 0.36, 0.36))
+    near = np.hypot(xy[:, 0] - wall, xy[:, 1]) < 3 * half
+    _draw_disks(inset, xy[near], faces[near], radius)
+    inset.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
+    inset.set_xlim(wall - 1.6 * half, wall + 0.4 * half)
+    inset.set_ylim(-half, half)
+    inset.set_aspect("equal")
+    inset.set_xticks([])
+    inset.set_yticks([])
+    ax.indicate_inset_zoom(inset, edgecolor="0.3")
 
 
 def _periodic_images(
@@ -262,10 +330,17 @@ def clone_fractions(
         top.set_xlabel("generations t k_death / ln 2")
     ax.legend(loc="best", fontsize=9)
     ax.grid(alpha=0.3)
-    return _save(fig, path, dpi)
+    return save_figure(fig, path, dpi)
 
 
-def _save(fig: Figure, path: str | os.PathLike[str], dpi: int) -> Path:
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
-    return atomic_write(path, buffer.getvalue())
+def save_figure(
+    fig: Figure, path: str | os.PathLike[str], dpi: int = 150, *, pdf: bool = False
+) -> Path:
+    """Write `fig` as PNG to `path` atomically, and with ``pdf=True`` also as PDF next to it
+    (same name, ``.pdf``). Returns the PNG's path."""
+    path = Path(path)
+    for fmt, target in (("png", path), ("pdf", path.with_suffix(".pdf")))[: 2 if pdf else 1]:
+        buffer = io.BytesIO()
+        fig.savefig(buffer, format=fmt, dpi=dpi, bbox_inches="tight")
+        atomic_write(target, buffer.getvalue())
+    return path

@@ -7,22 +7,29 @@ API (no pyplot, no global state, no display needed) and returns the path.
 
 from __future__ import annotations
 
-import io
 import math
 import os
 from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.axes import Axes
 from matplotlib.colors import Colormap, TwoSlopeNorm
 from matplotlib.figure import Figure
+from matplotlib.image import AxesImage
 from numpy.typing import ArrayLike
 
-from turnover._atomic import atomic_write
 from turnover.analysis.theory import active_fraction
+from turnover.plot import save_figure
 
-__all__ = ["plot_competition_matrix", "plot_fitness_series", "plot_homeostasis"]
+__all__ = [
+    "draw_competition_matrix",
+    "draw_fitness_series",
+    "draw_homeostasis",
+    "plot_competition_matrix",
+    "plot_fitness_series",
+    "plot_homeostasis",
+]
 
 #: ColorBrewer's PuOr: diverging and safe for the common colour-vision deficiencies.
 _DIVERGING = "PuOr"
@@ -33,13 +40,6 @@ _THEORY = "#D55E00"
 
 def _e_text(e: float) -> str:
     return "∞" if e == math.inf else "-∞" if e == -math.inf else f"{e:g}"
-
-
-def _save(fig: Figure, path: str | os.PathLike[str], dpi: int) -> Path:
-    FigureCanvasAgg(fig)
-    buffer = io.BytesIO()
-    fig.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
-    return atomic_write(path, buffer.getvalue())
 
 
 def plot_competition_matrix(
@@ -66,12 +66,23 @@ def plot_competition_matrix(
     Returns:
         The path written.
     """
+    rows, columns = matrix.sizes["E_H"], matrix.sizes["E_L"]
+    fig = Figure(figsize=(1.0 + 0.55 * columns + 1.5, 1.0 + 0.5 * rows))
+    ax = fig.add_subplot()
+    image = draw_competition_matrix(ax, matrix, annotate=annotate, title=title)
+    bar = fig.colorbar(image, ax=ax)
+    bar.set_label("$N_H/N^t$ at $t_f$")
+    return save_figure(fig, path, dpi)
+
+
+def draw_competition_matrix(
+    ax: Axes, matrix: xr.DataArray, *, annotate: bool = True, title: str | None = None
+) -> AxesImage:
+    """`plot_competition_matrix` into an existing Axes; returns the image (for a colour bar)."""
     m = matrix.transpose("E_H", "E_L")
     values = np.ma.masked_invalid(np.asarray(m.values, dtype=np.float64))
     rows = [_e_text(float(e)) for e in m["E_H"].values]
     columns = [_e_text(float(e)) for e in m["E_L"].values]
-    fig = Figure(figsize=(1.0 + 0.55 * len(columns) + 1.5, 1.0 + 0.5 * len(rows)))
-    ax = fig.add_subplot()
     cmap = _colormap()
     image = ax.imshow(
         values,
@@ -101,9 +112,7 @@ def plot_competition_matrix(
                     fontsize=7,
                     color="white" if abs(v - 0.5) > 0.35 else "black",
                 )
-    bar = fig.colorbar(image, ax=ax)
-    bar.set_label("$N_H/N^t$ at $t_f$")
-    return _save(fig, path, dpi)
+    return image
 
 
 def _colormap() -> Colormap:
@@ -157,17 +166,43 @@ def plot_homeostasis(
     Returns:
         The path written.
     """
+    fig = Figure(figsize=(5.0, 3.6))
+    draw_homeostasis(
+        fig.add_subplot(),
+        e_values,
+        rho_h,
+        rho_err,
+        theory_rho_t,
+        ylabel=ylabel,
+        death_rate=death_rate,
+        degradation_time=degradation_time,
+        threshold=threshold,
+    )
+    return save_figure(fig, path, dpi)
+
+
+def draw_homeostasis(
+    ax: Axes,
+    e_values: ArrayLike,
+    rho_h: ArrayLike,
+    rho_err: ArrayLike,
+    theory_rho_t: float | None = None,
+    *,
+    ylabel: str = r"$\rho_h$ (1/area)",
+    label: str = "measured",
+    color: str = _MEASURED,
+    death_rate: float = 0.01,
+    degradation_time: float = 10.0,
+    threshold: float = 0.1,
+) -> None:
+    """`plot_homeostasis` into an existing Axes (the same arguments, without path and dpi)."""
     e = np.asarray(e_values, dtype=np.float64).ravel()
     rho = np.asarray(rho_h, dtype=np.float64).ravel()
     err = np.asarray(rho_err, dtype=np.float64).ravel()
     order = np.argsort(e)
     e, rho, err = e[order], rho[order], err[order]
     x, x_minus, x_plus = _positions(e)
-    fig = Figure(figsize=(5.0, 3.6))
-    ax = fig.add_subplot()
-    ax.errorbar(
-        x, rho, yerr=np.nan_to_num(err), fmt="o", color=_MEASURED, capsize=3, label="measured"
-    )
+    ax.errorbar(x, rho, yerr=np.nan_to_num(err), fmt="o", color=color, capsize=3, label=label)
     if theory_rho_t is not None:
         finite = e[np.isfinite(e)]
         if finite.size:
@@ -213,7 +248,6 @@ def plot_homeostasis(
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    return _save(fig, path, dpi)
 
 
 def plot_fitness_series(
@@ -240,18 +274,31 @@ def plot_fitness_series(
     Returns:
         The path written.
     """
+    fig = Figure(figsize=(5.0, 3.4))
+    draw_fitness_series(fig.add_subplot(), times, mean, err, label)
+    return save_figure(fig, path, dpi)
+
+
+def draw_fitness_series(
+    ax: Axes,
+    times: ArrayLike,
+    mean: ArrayLike,
+    err: ArrayLike,
+    label: str | None = None,
+    *,
+    color: str = _MEASURED,
+    ylabel: str = "$N_H/N^t$",
+) -> None:
+    """`plot_fitness_series` into an existing Axes; several calls overlay several series."""
     t = np.asarray(times, dtype=np.float64).ravel()
     m = np.asarray(mean, dtype=np.float64).ravel()
     s = np.asarray(err, dtype=np.float64).ravel()
-    fig = Figure(figsize=(5.0, 3.4))
-    ax = fig.add_subplot()
-    ax.plot(t, m, "-", color=_MEASURED, label=label)
-    ax.fill_between(t, m - s, m + s, color=_MEASURED, alpha=0.25, linewidth=0)
+    ax.plot(t, m, "-", color=color, label=label)
+    ax.fill_between(t, m - s, m + s, color=color, alpha=0.25, linewidth=0)
     ax.axhline(0.5, color="0.4", linestyle="--", linewidth=1)
     ax.set_ylim(0.0, 1.0)
     ax.set_xlabel("time $t$")
-    ax.set_ylabel("$N_H/N^t$")
+    ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
     if label:
         ax.legend(loc="best", fontsize=8)
-    return _save(fig, path, dpi)

@@ -1,6 +1,6 @@
 """Ensembles on Dask: every realisation of a study is one task that writes one run directory.
 
-    turnover.sweep("examples/study-2d.toml", "studies/2d")                 # LocalCluster
+    turnover.sweep("python/turnover/data/studies/periodic-2d.toml", "studies/2d")  # LocalCluster
     turnover.sweep(study, "studies/2d", scheduler="tcp://10.0.0.1:8786")   # an existing cluster
     turnover.sweep(study, "studies/2d", resume=True)                       # after a crash
 

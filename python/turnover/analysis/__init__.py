@@ -10,6 +10,10 @@ formula comes from (the paper, ``shared/docs/model-spec.md`` or ``shared/docs/pi
 * `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
 * `homeostasis`: block averages, plateau detection, homeostatic rho_h and P_h with errors.
 * `competition`: ensemble fitness over time, final fitness, competition matrix, quadrants.
+* `ensemble`: ensemble mean and error, time averages of runs.
+* `tables`: per-E homeostatic values and per-pair fitness with the predictor differences.
+* `confinement`: radial profiles over the annuli, wall and bulk series, radial fitness.
+* `pid_time`: the PID samples of a study and the PID over time with null band and bin sweep.
 """
 
 from turnover.analysis.competition import (
@@ -18,7 +22,14 @@ from turnover.analysis.competition import (
     fitness_series,
     quadrant_counts,
 )
+from turnover.analysis.confinement import (
+    annulus_radius,
+    radial_fitness_against_all,
+    radial_profiles,
+    region_fitness_series,
+)
 from turnover.analysis.discretize import bayesian_blocks_edges, discretize
+from turnover.analysis.ensemble import ensemble, time_average
 from turnover.analysis.homeostasis import block_average, homeostatic_values, plateau_start
 from turnover.analysis.pid import PIDResult, pid, pid_from_pmf
 from turnover.analysis.pid_baselines import (
@@ -29,6 +40,8 @@ from turnover.analysis.pid_baselines import (
     pid_bootstrap,
     pid_permutation_null,
 )
+from turnover.analysis.pid_time import pid_over_time, pid_samples
+from turnover.analysis.tables import homeostasis_table, pair_table
 from turnover.analysis.theory import (
     active_density,
     active_fraction,
@@ -43,22 +56,32 @@ __all__ = [
     "PIDResult",
     "active_density",
     "active_fraction",
+    "annulus_radius",
     "bayesian_blocks_edges",
     "block_average",
     "competition_matrix",
     "degradation_rate",
     "degradation_scale",
     "discretize",
+    "ensemble",
     "final_fitness",
     "fitness_series",
     "generations",
+    "homeostasis_table",
     "homeostatic_values",
     "neighbouring_bins",
+    "pair_table",
     "pid",
     "pid_bin_sweep",
     "pid_bootstrap",
     "pid_from_pmf",
+    "pid_over_time",
     "pid_permutation_null",
+    "pid_samples",
     "plateau_start",
     "quadrant_counts",
+    "radial_fitness_against_all",
+    "radial_profiles",
+    "region_fitness_series",
+    "time_average",
 ]

@@ -19,6 +19,8 @@ import numpy as np
 import xarray as xr
 from numpy.typing import ArrayLike
 
+from turnover.analysis.ensemble import ensemble
+
 __all__ = ["competition_matrix", "final_fitness", "fitness_series", "quadrant_counts"]
 
 
@@ -27,17 +29,6 @@ def _fitness(ds: xr.Dataset | xr.DataArray, clone: str) -> xr.DataArray:
     if "clone" in fitness.dims:
         fitness = fitness.sel(clone=clone)
     return fitness
-
-
-def _ensemble(values: xr.DataArray, dim: str) -> xr.Dataset:
-    if dim not in values.dims:
-        n = values.notnull().astype(np.int64)
-        return xr.Dataset({"mean": values, "err": xr.full_like(values, np.nan, float), "n": n})
-    n = values.notnull().sum(dim)
-    mean = values.mean(dim, skipna=True)
-    std = values.std(dim, skipna=True, ddof=1)
-    err = (std / np.sqrt(n)).where(n >= 2)
-    return xr.Dataset({"mean": mean, "err": err, "n": n})
 
 
 def fitness_series(
@@ -64,7 +55,7 @@ def fitness_series(
         A Dataset with ``mean`` and ``err`` (dimensionless) and ``n`` (count), over the
         remaining dimensions (time, and point for a study).
     """
-    return _ensemble(_fitness(ds, clone), dim)
+    return ensemble(_fitness(ds, clone), dim)
 
 
 def final_fitness(
@@ -99,7 +90,7 @@ def final_fitness(
     else:
         final = fitness.sel(time=time, method="nearest", drop=True)
         final = final.drop_vars("time", errors="ignore")
-    return _ensemble(final, dim)
+    return ensemble(final, dim)
 
 
 def competition_matrix(

@@ -192,8 +192,9 @@ def homeostatic_values(
 
     Each mean has a ``*_err`` standard error from `block_average` with `block` samples per
     block. When `t_start` is None it is `plateau_start` of N_total(t) over t >= `t_min` with
-    `tolerance`; if no plateau is found, the final half of those samples is used and the
-    attribute ``plateau_detected`` is False.
+    `tolerance`; if no plateau is found, or it leaves fewer than two blocks (noisy small
+    systems), the final half of those samples is used and the attribute ``plateau_detected``
+    is False.
 
     Args:
         ds: one run's observables (dims time, clone).
@@ -214,9 +215,9 @@ def homeostatic_values(
     if t_start is None:
         total = ds["count_total"].sum("clone").sel(time=slice(t_min, None))
         t_start = plateau_start(total, tolerance=tolerance)
-        if math.isnan(t_start):
+        times = total["time"].values
+        if math.isnan(t_start) or np.count_nonzero(times >= t_start) < 2 * block:
             plateau_detected = False
-            times = total["time"].values
             t_start = float(times[times.size // 2]) if times.size else t_min
     window = ds.sel(time=slice(t_start, None))
     interacting = window["count_interacting"].sum("clone").astype(np.float64)

@@ -156,10 +156,12 @@ def load_study(
     Coordinates: ``point`` (the state point labels), ``E_H`` and ``E_L`` (competition) or ``E``
     (homeostasis) along point, one coordinate per sweep axis (named by its dotted path),
     ``degradation_factor`` (point, clone), ``seed``, ``run_dir`` and ``finished`` (point,
-    realisation). A coordinate that differs between state points (e.g. the annulus radii of a
+    realisation), ``measure`` (point: the domain's length or area A). A coordinate that
+    differs between state points (e.g. the annulus radii of a
     swept disk radius) gains the point dimension. State points observed at different times are
     aligned on the union of their times, padded with NaN. Attributes: the study's name, seed,
-    scale and file text, and `kind`.
+    scale and file text, `kind`, and the geometry, dimension and resolved config (TOML) of the
+    first state point's runs.
 
     A study with runs that have not finished raises `StudyError`, unless ``incomplete=True``:
     then those runs are NaN (the integer counts become floating point) and ``finished`` says
@@ -293,6 +295,11 @@ def load_study(
         coords["E_L"] = ("point", factors[:, 1])
     else:
         coords["E"] = ("point", factors[:, 0])
+    coords["measure"] = (
+        "point",
+        np.array([float(t.attrs["measure"]) if t is not None else np.nan for t in templates]),
+        {"long_name": "length (1D) or area (2D) A of the domain"},
+    )
     for path in points[0]["axes"]:
         coords[path] = ("point", np.array([_axis_value(p["axes"][path]) for p in points]))
     study_file = out / STUDY_FILE
@@ -301,6 +308,9 @@ def load_study(
         "study_seed": index["seed"],
         "scale": index["scale"],
         "kind": kind,
+        "geometry": reference.attrs.get("geometry", ""),
+        "dimension": reference.attrs.get("dimension", 2),
+        "config": reference.attrs.get("config", ""),
         "study_toml": study_file.read_text(encoding="utf-8") if study_file.exists() else "",
     }
     return xr.Dataset(data_vars, coords, attrs)

@@ -1,0 +1,392 @@
+"""`turnover figures`: every analysis and figure that a set of study directories supports.
+
+`make_figures` loads each study (`turnover.load_study`), computes the analyses of
+`turnover.analysis` from the saved observables and trajectories only, writes the paper's
+figures (`turnover.figures.paper`), a movie, the analysis tables as CSV, and
+``figures.json``: what was written, what was skipped and why, the studies used and the code
+version.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import xarray as xr
+
+from turnover._atomic import atomic_write
+from turnover._provenance import __version__, git_commit, now
+from turnover.analysis.competition import fitness_series
+from turnover.analysis.confinement import (
+    radial_fitness_against_all,
+    radial_profiles,
+    region_fitness_series,
+)
+from turnover.analysis.ensemble import ensemble
+from turnover.analysis.pid_time import pid_over_time, pid_samples
+from turnover.analysis.tables import homeostasis_table, pair_table
+from turnover.config import Config
+from turnover.figures import paper
+from turnover.figures.movie import movie
+from turnover.io.study_dir import load_study, read_index
+from turnover.io.trajectory import frame_count, read_frame
+from turnover.study import StudyError
+
+__all__ = ["FigureReport", "make_figures"]
+
+#: Fewer non-neutral pairs than this give no PID (a 2 x 2 x 2 table of 2 samples says nothing).
+MIN_PID_SAMPLES = 3
+
+
+@dataclass
+class FigureReport:
+    """What `make_figures` did: files written (with the seconds each took) and skipped items."""
+
+    out: Path
+    written: list[tuple[Path, float]] = field(default_factory=list)
+    skipped: list[tuple[str, str]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        return {
+            "written": [{"file": str(p), "seconds": round(s, 2)} for p, s in self.written],
+            "skipped": [{"item": i, "reason": r} for i, r in self.skipped],
+            "notes": self.notes,
+        }
+
+
+@dataclass
+class _Study:
+    path: Path
+    geometry: str
+    homeostasis: xr.Dataset | None
+    competition: xr.Dataset | None
+    config: Config
+
+
+def _load(path: Path, report: FigureReport) -> _Study:
+    index = read_index(path)
+    if index is None:
+        raise StudyError(f"{path}: not a turnover study directory (no index.json)")
+    loaded: dict[str, xr.Dataset | None] = {}
+    for kind in ("homeostasis", "competition"):
+        if not any(p["kind"] == kind for p in index["points"]):
+            loaded[kind] = None
+            continue
+        try:
+            ds = load_study(path, kind, incomplete=True)
+        except StudyError as e:
+            report.skipped.append((f"{path.name}: {kind} runs", str(e)))
+            loaded[kind] = None
+            continue
+        missing = int((~ds["finished"].values).sum())
+        if missing:
+            report.notes.append(
+                f"{path}: {missing} of {ds['finished'].size} {kind} runs have not finished; "
+                "the figures use the finished ones"
+            )
+        loaded[kind] = ds
+    first = next((d for d in loaded.values() if d is not None), None)
+    if first is None:
+        raise StudyError(f"{path}: no run of the study has finished")
+    return _Study(
+        path,
+        str(first.attrs["geometry"]),
+        loaded["homeostasis"],
+        loaded["competition"],
+        Config.from_toml_text(first.attrs["config"]),
+    )
+
+
+#: Where a snapshot or movie is taken from first: the 2D box shows the most.
+_SNAPSHOT_ORDER = ("periodic-2d", "disk", "periodic-1d")
+
+
+def _snapshot_run(study: _Study) -> tuple[Path, Config] | None:
+    """The first finished competition run with a trajectory (else homeostasis run)."""
+    for ds in (study.competition, study.homeostasis):
+        if ds is None:
+            continue
+        for p in range(ds.sizes["point"]):
+            for r in range(ds.sizes["realisation"]):
+                if not bool(ds["finished"].values[p, r]):
+                    continue
+                run = study.path / str(ds["run_dir"].values[p, r])
+                gsd = run / "trajectory.gsd"
+                if gsd.exists() and frame_count(gsd) > 0:
+                    return run, Config.from_toml(run / "config.toml")
+    return None
+
+
+def make_figures(
+    studies: Sequence[str | os.PathLike[str]],
+    out: str | os.PathLike[str],
+    *,
+    pid_times: int = 40,
+    pid_permutations: int = 200,
+    movie_frames: int = 200,
+    progress: Callable[[str], None] | None = None,
+) -> FigureReport:
+    """Analyse the studies and write every figure they support into `out`.
+
+    Studies are keyed by geometry (one study per geometry; a second study of the same
+    geometry is skipped with a note). Figures that need data the studies lack are skipped,
+    with the reason, in the report and in ``figures.json``.
+
+    Args:
+        studies: study directories (``turnover sweep --out``).
+        out: the figure directory (created).
+        pid_times: times of the PID over time (evenly spread over t >= 0).
+        pid_permutations: permutations of each PID null.
+        movie_frames: most frames of the movie.
+        progress: called with a short text before each step.
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    report = FigureReport(out)
+    say = progress or (lambda _: None)
+    by_geometry: dict[str, _Study] = {}
+    for path in map(Path, studies):
+        say(f"loading {path}")
+        study = _load(path, report)
+        if study.geometry in by_geometry:
+            report.notes.append(f"{path}: a second {study.geometry} study; only the first is used")
+            continue
+        by_geometry[study.geometry] = study
+    ordered = [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
+
+    def write(name: str, make: Callable[[], Path | None]) -> None:
+        say(name)
+        start = time.perf_counter()
+        try:
+            path = make()
+        except _Skip as e:
+            report.skipped.append((name, str(e)))
+            return
+        if path is not None:
+            report.written.append((path, time.perf_counter() - start))
+            if path.suffix == ".png" and path.with_suffix(".pdf").exists():
+                report.written.append((path.with_suffix(".pdf"), 0.0))
+
+    # analyses
+    homeo, pairs, series, coarsening = {}, {}, {}, {}
+    for s in ordered:
+        say(f"analysing {s.geometry}")
+        if s.homeostasis is not None:
+            homeo[s.geometry] = homeostasis_table(s.homeostasis)
+            _csv(homeo[s.geometry], out / f"homeostasis-{s.geometry}.csv", report)
+        if s.competition is not None:
+            pairs[s.geometry] = pair_table(s.competition, homeo.get(s.geometry))
+            _csv(pairs[s.geometry], out / f"pairs-{s.geometry}.csv", report)
+            series[s.geometry] = fitness_series(s.competition).compute()
+            if "interface_per_cell" in s.competition:
+                interface = ensemble(
+                    s.competition["interface_per_cell"].stack(run=("point", "realisation")), "run"
+                )
+                mixing = ensemble(
+                    s.competition["contact_mixing"].stack(run=("point", "realisation")), "run"
+                )
+                coarsening[s.geometry] = xr.Dataset(
+                    {
+                        "interface_mean": interface["mean"],
+                        "interface_err": interface["err"],
+                        "mixing_mean": mixing["mean"],
+                        "mixing_err": mixing["err"],
+                    }
+                ).compute()
+
+    write(
+        "fig1-model-functions.png",
+        lambda: paper.model_functions_figure(
+            out / "fig1-model-functions.png", ordered[0].config if ordered else None
+        ),
+    )
+
+    def fig2() -> Path:
+        if not series:
+            raise _Skip("no competition runs")
+        snap = None
+        for s in sorted(ordered, key=lambda s: _SNAPSHOT_ORDER.index(s.geometry)):
+            found = _snapshot_run(s)
+            if found is not None:
+                run, cfg = found
+                state = read_frame(run / "trajectory.gsd", -1)
+                snap = (
+                    state,
+                    cfg,
+                    f"{paper.GEOMETRY_LABELS[s.geometry]}, {run.parent.name}, t = {state.time:g}",
+                )
+                break
+        if snap is None:
+            report.skipped.append(
+                (
+                    "fig2 panel (a) snapshot",
+                    "no run has a trajectory ([observe] snapshot_every = 0)",
+                )
+            )
+        return paper.snapshot_fitness_figure(out / "fig2-snapshot-fitness.png", snap, series)
+
+    write("fig2-snapshot-fitness.png", fig2)
+
+    def fig3() -> Path:
+        if not homeo and not pairs:
+            raise _Skip("no finished runs")
+        return paper.homeostasis_competition_figure(
+            out / "fig3-homeostasis-competition.png", homeo, pairs
+        )
+
+    write("fig3-homeostasis-competition.png", fig3)
+
+    def alive() -> Path:
+        if not homeo:
+            raise _Skip("no homeostasis runs")
+        return paper.alive_fraction_figure(out / "alive-fraction.png", homeo)
+
+    write("alive-fraction.png", alive)
+    disk = by_geometry.get("disk")
+
+    def fig4() -> Path:
+        if disk is None or disk.competition is None:
+            raise _Skip("needs a disk study with competition runs")
+        c = disk.competition
+        regions = region_fitness_series(c).compute()
+        radial = {}
+        e_values = np.concatenate([c["E_H"].values, c["E_L"].values])
+        non_neutral = c["E_H"].values != c["E_L"].values
+        counts = {
+            float(e): int(np.sum(((c["E_H"].values == e) | (c["E_L"].values == e)) & non_neutral))
+            for e in np.unique(e_values)
+        }
+        for e in sorted(counts, key=lambda e: (-counts[e], -e))[:2]:
+            if counts[e]:
+                radial[e] = radial_fitness_against_all(c, e).compute()
+        final = regions.isel(time=-1, drop=True)
+        _csv(final.to_dataframe(), out / "regions-final-disk.csv", report)
+        return paper.confinement_figure(out / "fig4-confinement-fitness.png", regions, radial)
+
+    write("fig4-confinement-fitness.png", fig4)
+
+    def fig5() -> Path:
+        if disk is None or disk.homeostasis is None:
+            raise _Skip("needs a disk study with homeostasis runs")
+        h = disk.homeostasis
+        profiles = {
+            float(h["E"].values[p]): radial_profiles(h.isel(point=p)).compute()
+            for p in range(h.sizes["point"])
+        }
+        table = xr.concat(list(profiles.values()), "E", coords="minimal", compat="override")
+        table = table.assign_coords(E=list(profiles))
+        _csv(
+            table.drop_vars("point", errors="ignore").to_dataframe(),
+            out / "radial-disk.csv",
+            report,
+        )
+        found = _snapshot_run(disk)
+        snap = None
+        if found is not None:
+            run, cfg = found
+            state = read_frame(run / "trajectory.gsd", -1)
+            snap = (state, cfg, f"{run.parent.name}, t = {state.time:g}")
+        else:
+            report.skipped.append(("fig5 panel (a) snapshot", "no disk run has a trajectory"))
+        return paper.disk_structure_figure(out / "fig5-disk-structure.png", snap, profiles)
+
+    write("fig5-disk-structure.png", fig5)
+
+    def fig6() -> Path:
+        results = {}
+        for s in ordered:
+            if s.competition is None or s.geometry not in homeo:
+                report.skipped.append(
+                    (f"PID {s.geometry}", "needs competition and homeostasis runs")
+                )
+                continue
+            regions = [None] if s.geometry != "disk" else [None, "wall", "bulk"]
+            for region in regions:
+                label = paper.GEOMETRY_LABELS[s.geometry] + ("" if region is None else f" {region}")
+                try:
+                    samples = pid_samples(s.competition, homeo[s.geometry], region=region)
+                except ValueError as e:
+                    report.skipped.append((f"PID {label}", str(e)))
+                    continue
+                if samples.attrs["n"] < MIN_PID_SAMPLES or not np.all(
+                    np.isfinite(samples["d_rho"])
+                ):
+                    report.skipped.append(
+                        (
+                            f"PID {label}",
+                            f"{samples.attrs['n']} non-neutral pairs with homeostasis values; "
+                            f"needs {MIN_PID_SAMPLES}",
+                        )
+                    )
+                    continue
+                if samples.attrs["dropped"]:
+                    report.notes.append(
+                        f"PID {label}: {samples.attrs['dropped']} pairs left out (no finished run)"
+                    )
+                say(f"PID {label}")
+                try:
+                    result = pid_over_time(
+                        samples.compute(), times=pid_times, n_perm=pid_permutations
+                    )
+                except ValueError as e:
+                    report.skipped.append((f"PID {label}", str(e)))
+                    continue
+                results[label] = result
+                _csv(
+                    result["value"].to_pandas(), out / f"pid-{label.replace(' ', '-')}.csv", report
+                )
+        if not results:
+            raise _Skip("no sample set with enough non-neutral pairs")
+        return paper.pid_figure(out / "fig6-pid.png", results)
+
+    write("fig6-pid.png", fig6)
+
+    def coarse() -> Path:
+        if not coarsening:
+            raise _Skip(
+                "needs competition runs with contact counts (observables of turnover >= 0.2)"
+            )
+        return paper.coarsening_figure(out / "coarsening.png", coarsening)
+
+    write("coarsening.png", coarse)
+
+    def film() -> Path:
+        for s in sorted(ordered, key=lambda s: _SNAPSHOT_ORDER.index(s.geometry)):
+            found = _snapshot_run(s)
+            if found is not None:
+                run, cfg = found
+                return movie(
+                    run / "trajectory.gsd",
+                    cfg,
+                    out / f"movie-{s.geometry}",
+                    max_frames=movie_frames,
+                )
+        raise _Skip("no run has a trajectory ([observe] snapshot_every = 0)")
+
+    write("movie", film)
+    record = {
+        "created": now(),
+        "turnover_version": __version__,
+        "git_commit": git_commit(),
+        "studies": {s.geometry: str(s.path) for s in ordered},
+        **report.as_dict(),
+    }
+    atomic_write(out / "figures.json", json.dumps(record, indent=2).encode())
+    return report
+
+
+class _Skip(Exception):
+    """A figure the studies do not support; the message says why."""
+
+
+def _csv(table: Any, path: Path, report: FigureReport) -> None:
+    frame = table.to_dataframe() if isinstance(table, xr.Dataset) else table
+    atomic_write(path, frame.to_csv().encode())
+    report.written.append((path, 0.0))
