@@ -419,7 +419,20 @@ def demo(
     show_default=True,
     help="Times at which the PID is computed (evenly spread over t >= 0).",
 )
-def figures(studies: tuple[Path, ...], out: Path, pid_permutations: int, pid_times: int) -> None:
+@click.option(
+    "--pid-samples",
+    type=click.Choice(["pair-mean", "realisation"]),
+    default="pair-mean",
+    show_default=True,
+    help="One PID sample per non-neutral pair (its ensemble-mean fitness) or per realisation.",
+)
+def figures(
+    studies: tuple[Path, ...],
+    out: Path,
+    pid_permutations: int,
+    pid_times: int,
+    pid_samples: str,
+) -> None:
     """Analyse the studies in STUDY_DIR... (one per geometry, from turnover sweep) and write
     the paper's figures into DIR, saying what was skipped and why.
 

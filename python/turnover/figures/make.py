@@ -130,6 +130,7 @@ def make_figures(
     *,
     pid_times: int = 40,
     pid_permutations: int = 200,
+    pid_definition: str = "pair-mean",
     movie_frames: int = 200,
     progress: Callable[[str], None] | None = None,
 ) -> FigureReport:
@@ -144,6 +145,8 @@ def make_figures(
         out: the figure directory (created).
         pid_times: times of the PID over time (evenly spread over t >= 0).
         pid_permutations: permutations of each PID null.
+        pid_definition: what one PID sample is, ``"pair-mean"`` or ``"realisation"``
+            (`pid_samples`).
         movie_frames: most frames of the movie.
         progress: called with a short text before each step.
     """
@@ -180,7 +183,15 @@ def make_figures(
         say(f"analysing {s.geometry}")
         if s.homeostasis is not None:
             homeo[s.geometry] = homeostasis_table(s.homeostasis)
-            _csv(homeo[s.geometry], out / f"homeostasis-{s.geometry}.csv", report)
+            table = homeo[s.geometry]
+            _csv(
+                table.drop_dims("region", errors="ignore"),
+                out / f"homeostasis-{s.geometry}.csv",
+                report,
+            )
+            if "region" in table.dims:
+                regional = table[[v for v in table.data_vars if "region" in table[v].dims]]
+                _csv(regional, out / f"homeostasis-regions-{s.geometry}.csv", report)
         if s.competition is not None:
             pairs[s.geometry] = pair_table(s.competition, homeo.get(s.geometry))
             _csv(pairs[s.geometry], out / f"pairs-{s.geometry}.csv", report)
@@ -311,7 +322,9 @@ def make_figures(
             for region in regions:
                 label = paper.GEOMETRY_LABELS[s.geometry] + ("" if region is None else f" {region}")
                 try:
-                    samples = pid_samples(s.competition, homeo[s.geometry], region=region)
+                    samples = pid_samples(
+                        s.competition, homeo[s.geometry], region=region, definition=pid_definition
+                    )
                 except ValueError as e:
                     report.skipped.append((f"PID {label}", str(e)))
                     continue

@@ -462,6 +462,12 @@ def pid_figure(
                 ax.set_title(f"{label} (n = {ds.attrs['n']})", fontsize=9)
                 ax.legend(fontsize=6, loc="best")
         axes[-1, j].set_xlabel("time $t$")
+    first = results[labels[0]].attrs
+    fig.suptitle(
+        f"samples: {first.get('definition', '?')}; plug-in Williams-Beer PID, "
+        f"{first.get('mode', 'uniform_width')} bins, {first.get('n_perm', '?')} permutations",
+        fontsize=9,
+    )
     fig.tight_layout()
     return save_figure(fig, path, dpi, pdf=True)
 
