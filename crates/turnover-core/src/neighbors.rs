@@ -1,5 +1,7 @@
 //! Node-level Verlet lists built from a cell list (bins of side >= 2R + skin): O(N) per build,
-//! rebuilt only when some node moved more than skin/2 or the node set changed.
+//! rebuilt only when some node moved more than skin/2 or the node set changed. The per-node
+//! displacement test runs only when the sum of the steps' largest displacements (an upper bound
+//! that the integrator reports, `note_moved`) could exceed skin/2.
 //!
 //! Each node's neighbours are stored in ascending node index. Force sums therefore visit the
 //! contacting pairs in an order that depends only on the current state, not on when the list
@@ -11,6 +13,10 @@ use crate::domain::{Domain, Vec2};
 
 /// Nodes per parallel build task; fixed so that work splitting never depends on thread count.
 const CHUNK: usize = 1024;
+
+/// The displacement test is skipped while the proven drift is below this fraction of skin/2;
+/// the margin covers round-off in the summed bounds and in the node positions.
+const DRIFT_MARGIN: f64 = 0.99;
 
 #[derive(Clone, Debug)]
 struct Grid {
@@ -99,6 +105,8 @@ pub struct NeighborList {
     start: Vec<usize>,
     list: Vec<u32>,
     reference: Vec<Vec2>,
+    /// Upper bound of how far any node has moved from `reference`.
+    drift: f64,
     valid: bool,
     builds: u64,
 }
@@ -112,6 +120,7 @@ impl NeighborList {
             start: vec![0],
             list: Vec::new(),
             reference: Vec::new(),
+            drift: 0.0,
             valid: false,
             builds: 0,
         }
@@ -132,16 +141,34 @@ impl NeighborList {
         &self.list[self.start[a]..self.start[a + 1]]
     }
 
-    /// Rebuild if needed; returns whether it rebuilt.
+    /// Every node has moved by at most `bound` since the last call (an upper bound, e.g. the
+    /// largest displacement of one Euler step); lets `ensure` skip its per-node test.
+    pub fn note_moved(&mut self, bound: f64) {
+        self.drift += bound;
+    }
+
+    /// Rebuild if needed; returns whether it rebuilt. Whether and when the list is rebuilt never
+    /// changes a force (see the module doc), only the cost.
     pub fn ensure(&mut self, nodes: &[Vec2], domain: &Domain) -> bool {
         if self.valid && nodes.len() == self.reference.len() {
-            let limit = self.half_skin * self.half_skin;
-            let moved = nodes.par_iter().zip(self.reference.par_iter()).any(|(x, r)| {
-                let d = domain.min_image([x[0] - r[0], x[1] - r[1]]);
-                let d2 = d[0] * d[0] + d[1] * d[1];
-                d2.is_nan() || d2 > limit
-            });
-            if !moved {
+            if self.drift <= DRIFT_MARGIN * self.half_skin {
+                return false;
+            }
+            let largest = nodes
+                .par_iter()
+                .zip(self.reference.par_iter())
+                .map(|(x, r)| {
+                    let d = domain.min_image([x[0] - r[0], x[1] - r[1]]);
+                    let d2 = d[0] * d[0] + d[1] * d[1];
+                    if d2.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        d2
+                    }
+                })
+                .reduce(|| 0.0, f64::max);
+            if largest <= self.half_skin * self.half_skin {
+                self.drift = largest.sqrt();
                 return false;
             }
         }
@@ -210,6 +237,7 @@ impl NeighborList {
         }
         self.reference.clear();
         self.reference.extend_from_slice(nodes);
+        self.drift = 0.0;
         self.valid = true;
         self.builds += 1;
     }

@@ -298,6 +298,9 @@ impl Simulation {
             &mut w.displacement,
         );
         self.check_displacements()?;
+        // the largest per-cell bound of this step's node displacements (NaN propagates)
+        let moved = self.work.displacement.iter().fold(0.0, |m: f64, &x| if x > m || x.is_nan() { x } else { m });
+        self.work.neighbors.note_moved(moved);
         let changed = if self.config.model.lifecycle { self.lifecycle() } else { false };
         if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && self.time_at(self.step + 1) >= 0.0
         {
