@@ -13,10 +13,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import platform
 import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads would steal a core
+
+from _machine import cpu_name
 
 import turnover
 
@@ -25,17 +26,6 @@ GEOMETRIES = {
     "periodic-2d": {"kind": "periodic-2d", "size": [50.0, 50.0]},
     "disk": {"kind": "disk", "radius": 25.0},
 }
-
-
-def cpu_name() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def measure(geometry: str, threads: int, warmup: float, span: float) -> dict[str, float]:

@@ -33,7 +33,6 @@ from __future__ import annotations
 import argparse
 import contextlib
 import os
-import platform
 import re
 import shutil
 import statistics
@@ -47,6 +46,7 @@ from pathlib import Path
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")  # idle BLAS threads would steal a core
 
 import numpy as np
+from _machine import cpu_name
 from scipy.spatial import cKDTree
 
 import turnover
@@ -492,17 +492,6 @@ def scheduling(nice: int | None) -> str:
     if not on or not group.exists():
         return "no autogroups (nice values compete directly)"
     return f"autogroups on, this benchmark in {group.read_text().strip()}"
-
-
-def cpu_name() -> str:
-    try:
-        with open("/proc/cpuinfo") as f:
-            for line in f:
-                if line.startswith("model name"):
-                    return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main() -> None:
