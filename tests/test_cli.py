@@ -282,3 +282,31 @@ def test_run_errors_are_one_line_without_traceback(cli_run, tmp_path):
         assert expected in result.output, (args, result.output)
         assert "Traceback" not in result.output
         assert len(result.output.strip().splitlines()) == 1, result.output
+
+
+def test_figures_pid_samples_per_realisation(tiny_demo, tmp_path):
+    out, _, _ = tiny_demo
+    result = CliRunner().invoke(
+        main,
+        [
+            "figures",
+            str(out / "periodic-2d"),
+            "--out",
+            str(tmp_path / "f"),
+            "--pid-samples",
+            "realisation",
+            "--pid-times",
+            "2",
+            "--pid-permutations",
+            "5",
+        ],
+    )
+    assert result.exit_code == 0, result.output
+    # 3 non-neutral pairs x 1 realisation each: n = 3, and the definition is recorded
+    record = json.loads((tmp_path / "f" / "figures.json").read_text())
+    pid = record["pid"]["2D periodic"]
+    assert pid["n"] == 3
+    assert pid["definition"].startswith("one per realisation")
+    assert json.loads((out / "figures" / "figures.json").read_text())["pid"]["2D periodic"][
+        "definition"
+    ].startswith("one per non-neutral pair")

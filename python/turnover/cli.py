@@ -455,6 +455,7 @@ def figures(
             out,
             pid_permutations=pid_permutations,
             pid_times=pid_times,
+            pid_definition=pid_samples,
             progress=step,
         )
     _print_report(report)

@@ -52,12 +52,15 @@ class FigureReport:
     written: list[tuple[Path, float]] = field(default_factory=list)
     skipped: list[tuple[str, str]] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
+    #: Per PID sample set: n, the sample definition, bins, mode, permutations, dropped pairs.
+    pid: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def as_dict(self) -> dict[str, Any]:
         return {
             "written": [{"file": str(p), "seconds": round(s, 2)} for p, s in self.written],
             "skipped": [{"item": i, "reason": r} for i, r in self.skipped],
             "notes": self.notes,
+            "pid": self.pid,
         }
 
 
@@ -352,6 +355,8 @@ def make_figures(
                     report.skipped.append((f"PID {label}", str(e)))
                     continue
                 results[label] = result
+                keys = ("n", "definition", "bins", "mode", "n_perm", "dropped")
+                report.pid[label] = {k: result.attrs.get(k) for k in keys}
                 _csv(
                     result["value"].to_pandas(), out / f"pid-{label.replace(' ', '-')}.csv", report
                 )
