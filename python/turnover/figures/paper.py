@@ -426,7 +426,7 @@ def pid_figure(
 
     `results[label]` is `pid_over_time`."""
     labels = list(results)
-    fig = Figure(figsize=(3.8 * len(labels), 10.0))
+    fig = Figure(figsize=(max(3.8 * len(labels), 8.0), 10.0))
     axes = np.asarray(fig.subplots(4, len(labels), squeeze=False, sharex="col"))
     for j, label in enumerate(labels):
         ds = results[label]
