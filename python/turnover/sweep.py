@@ -651,6 +651,20 @@ def _run_on_dask(
                 thing.close()
 
 
+#: The Dask dashboard's default port, used when it is free.
+DASHBOARD_PORT = 8787
+
+
+def _port_free(port: int) -> bool:
+    """Whether a TCP port can be bound on all interfaces now (the dashboard's default)."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        try:
+            probe.bind(("", port))
+        except OSError:
+            return False
+    return True
+
+
 def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
     """A Client for the cluster that `scheduler` names, and the objects to close after."""
     import dask
@@ -658,8 +672,8 @@ def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
 
     if scheduler is None:
         n = workers or os.cpu_count() or 1
-        # a second cluster on the machine (another sweep, a test) finds the scheduler's default
-        # HTTP port taken; distributed then picks a free one and only warns, which is harmless
+        # a second cluster on the machine (another sweep, a test) finds the dashboard's default
+        # port taken; distributed's own fallback then leaks a socket, so ask for any free port
         with (
             dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES}),
             warnings.catch_warnings(),
@@ -671,7 +685,7 @@ def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
                 n_workers=n,
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None,
+                dashboard_address=None if _port_free(DASHBOARD_PORT) else ":0",
                 silence_logs=logging.ERROR,
             )
         client = Client(cluster)
