@@ -83,15 +83,24 @@ def competition(figures: Path) -> None:
         pairs = load(figures, f"pairs-{g}.csv")
         if pairs is None:
             continue
+        # with a few realisations the per-pair error is itself noisy: also give z with the
+        # realisation spread pooled over the neutral pairs (pure drift) of this geometry
+        neutral = pairs[pairs["E_H"] == pairs["E_L"]]
+        pooled = float(np.sqrt(np.mean((neutral["fitness_err"] ** 2) * neutral["n"])))
         print(f"### {g}\n")
-        print("| E_H | E_L | N_H/N^t at t_f | z vs 1/2 | n | Delta rho_h | Delta P_h |")
-        print("| --- | --- | --- | --- | --- | --- | --- |")
+        print(f"realisation spread of the neutral pairs at t_f (pooled sd): {pooled:.3f}\n")
+        print(
+            "| E_H | E_L | N_H/N^t at t_f | z vs 1/2 | z (pooled neutral spread) | n | "
+            "Delta rho_h | Delta P_h |"
+        )
+        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for _, row in pairs.iterrows():
             z = (row["fitness"] - 0.5) / row["fitness_err"]
+            z_pooled = (row["fitness"] - 0.5) / (pooled / np.sqrt(row["n"]))
             print(
                 f"| {row['E_H']:g} | {row['E_L']:g} | {fmt(row['fitness'], row['fitness_err'])} |"
-                f" {z:+.1f} | {int(row['n'])} | {row.get('d_rho', np.nan):+.4f} | "
-                f"{row.get('d_p', np.nan):+.4f} |"
+                f" {z:+.1f} | {z_pooled:+.1f} | {int(row['n'])} | "
+                f"{row.get('d_rho', np.nan):+.4f} | {row.get('d_p', np.nan):+.4f} |"
             )
         non_neutral = pairs[pairs["E_H"] != pairs["E_L"]]
         wins = int((non_neutral["fitness"] > 0.5).sum())
