@@ -12,7 +12,7 @@ step cargo fmt --all --check
 step cargo clippy --workspace --all-targets -- -D warnings
 step cargo test --workspace --release
 step env RUSTDOCFLAGS="-D warnings" cargo doc -p turnover-core --no-deps --quiet
-step .venv/bin/ruff check python tests benchmarks docs/conf.py docs/_ext
-step .venv/bin/ruff format --check python tests benchmarks docs/conf.py docs/_ext
+step .venv/bin/ruff check python tests benchmarks validation docs/conf.py docs/_ext
+step .venv/bin/ruff format --check python tests benchmarks validation docs/conf.py docs/_ext
 step .venv/bin/pytest
 step .venv/bin/sphinx-build -W --keep-going -q -b html docs docs/_build/html
