@@ -7,6 +7,7 @@ import csv
 import io
 import json
 import re
+import runpy
 import shutil
 import subprocess
 import sys
@@ -310,3 +311,19 @@ def test_figures_pid_samples_per_realisation(tiny_demo, tmp_path):
     assert json.loads((out / "figures" / "figures.json").read_text())["pid"]["2D periodic"][
         "definition"
     ].startswith("one per non-neutral pair")
+
+
+def test_validation_report_reads_the_figure_tables(tiny_demo, capsys):
+    """validation/report.py (the numbers of docs/validation.md) on the demo's tables."""
+    out, _, _ = tiny_demo
+    script = Path(__file__).resolve().parent.parent / "validation" / "report.py"
+    sys.argv = ["report.py", str(out / "figures")]
+    try:
+        runpy.run_path(str(script), run_name="__main__")
+    finally:
+        sys.argv = sys.argv[:1]
+    text = capsys.readouterr().out
+    assert "Little's law:" in text
+    assert "### periodic-2d" in text
+    assert "### disk" in text
+    assert "| 20 | 0 |" in text  # the pair 20 vs 0 in the competition table
