@@ -147,7 +147,8 @@ def test_demo_rerun_continues_and_redraws(tiny_demo):
     before = (out / "figures" / "pairs-disk.csv").read_bytes()
     result = CliRunner().invoke(main, args)
     assert result.exit_code == 0, result.output
-    assert "0 computed now" in result.output or "computed" not in result.output
+    # every run of both studies finished the first time: nothing is computed again
+    assert result.output.count("(0 computed now, 9 already finished)") == 2
     assert (out / "figures" / "pairs-disk.csv").read_bytes() == before
 
 

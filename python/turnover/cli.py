@@ -185,17 +185,22 @@ def sweep_command(
             scale=scale,
         )
     if not quiet:
-        click.echo(
-            f"{out}: {result.finished} of {result.total} runs finished ({result.computed} "
-            f"computed now, {result.skipped} already finished), {len(result.failed)} failed, "
-            f"{result.wall_s:.1f} s"
-        )
+        click.echo(_sweep_summary(out, result))
     if result.failed:
         run_id, error = next(iter(result.failed.items()))
         raise click.ClickException(
             f"{len(result.failed)} of {result.total} runs failed (first: {run_id}: {error}); "
             f"details in {out}/index.json; after a fix, {hint}"
         )
+
+
+def _sweep_summary(out: Path, result: Any) -> str:
+    """One line on a finished sweep: runs finished, computed now, skipped, failed, wall time."""
+    return (
+        f"{out}: {result.finished} of {result.total} runs finished ({result.computed} "
+        f"computed now, {result.skipped} already finished), {len(result.failed)} failed, "
+        f"{result.wall_s:.1f} s"
+    )
 
 
 def format_study_info(out: Path, info: dict[str, Any]) -> str:
@@ -383,6 +388,7 @@ def demo(
             if result.failed:
                 run_id, error = next(iter(result.failed.items()))
                 raise click.ClickException(f"{target}: run {run_id} failed: {error}")
+            click.echo(_sweep_summary(target, result))
             dirs.append(target)
         simulated = time.perf_counter() - began
         click.echo("analysing and drawing the figures")

@@ -200,12 +200,11 @@ def make_figures(
             _csv(pairs[s.geometry], out / f"pairs-{s.geometry}.csv", report)
             series[s.geometry] = fitness_series(s.competition).compute()
             if "interface_per_cell" in s.competition:
-                interface = ensemble(
-                    s.competition["interface_per_cell"].stack(run=("point", "realisation")), "run"
+                runs = s.competition[["interface_per_cell", "contact_mixing"]].stack(
+                    run=("point", "realisation")
                 )
-                mixing = ensemble(
-                    s.competition["contact_mixing"].stack(run=("point", "realisation")), "run"
-                )
+                interface = ensemble(runs["interface_per_cell"], "run")
+                mixing = ensemble(runs["contact_mixing"], "run")
                 coarsening[s.geometry] = xr.Dataset(
                     {
                         "interface_mean": interface["mean"],
