@@ -65,100 +65,35 @@ def snapshot(
     zoom_wall: bool = False,
     dpi: int = 150,
 ) -> Path:
-    """Draw every cell as its two disks of radius R (``model.node_radius``) at the nodes.
-
-    ``color_by="clone"``: colour = clone (legend: name and E); a dead cell is shaded from its
-    clone's colour (S = 1) to light grey (S = 0) by its degradation scale S(E, g_deg)
-    (paper Fig. 2a). ``color_by="orientation"``: in the disk phi_i = 2 (r_hat . e)^2 - 1
-    (+1 radial, -1 tangential; paper Fig. 5a), elsewhere the backbone angle mod pi; dead
-    cells grey. ``zoom_wall`` (disk) adds an inset magnifying a stretch of the wall.
-    Periodic box: node positions wrapped into [0, Lx) x [0, Ly), disks that cross an edge
-    drawn on both sides, and the box outlined. Disk: the wall circle of radius R_c. 1D ring:
-    a strip of the ring's length, split into stacked rows of 100 for long rings. Lengths in
-    node diameters. Returns `path`.
+    """A figure of every cell (`draw_cells`) with axis labels, title and legend or colour
+    bar; ``zoom_wall`` (disk) adds an inset magnifying a stretch of the wall. Lengths in node
+    diameters. Returns `path`.
     """
-    radius = float(config.model["node_radius"])
     geometry = config.geometry
-    clones = config.clones
-    n = len(state)
-    clone = state.clone
-    if n and (clone.min() < 0 or clone.max() >= len(clones)):
-        raise ValueError(
-            f"state has clone indices up to {clone.max()}, the config has {len(clones)} clones"
-        )
-    if color_by not in ("clone", "orientation"):
-        raise ValueError(f"color_by = {color_by!r}: allowed 'clone' or 'orientation'")
-    xy = state.nodes.reshape(2 * n, 2)
-    cell_faces, colorbar = _cell_faces(state, config, color_by)
-    node_faces = np.repeat(cell_faces, 2, axis=0)
-    node_alive = np.repeat(state.alive, 2)
-
     kind = geometry["kind"]
     if kind == "periodic-2d":
         size = np.asarray(geometry["size"], dtype=np.float64)
-        xy, index = _periodic_images(np.mod(xy, size), size, radius)
-        node_faces, node_alive = node_faces[index], node_alive[index]
-        aspect = size[1] / size[0]
-        fig = Figure(figsize=(7.5, 0.5 + 6.5 * aspect))
-    elif kind == "disk":
-        fig = Figure(figsize=(7.5, 7.0))
-    elif kind == "periodic-1d":
-        length = float(geometry["length"])
-        rows = max(1, math.ceil(length / _RING_ROW_LENGTH - 1e-9))
-        row_length = length / rows
-        row_gap = 4.0 * radius
-        x = np.mod(xy[:, 0], length)
-        row = np.minimum((x // row_length).astype(np.int64), rows - 1)
-        xy = np.stack([x - row * row_length, -row * row_gap], axis=1)
-        fig = Figure(figsize=(12.0, 2.0 + 12.0 * rows * row_gap / row_length))
-    else:
-        raise ValueError(f"unknown geometry kind {kind!r}")
-
-    ax = fig.add_subplot()
-    ax.set_aspect("equal")
-    # Dead cells first, so that alive cells are drawn on top of them.
-    order = np.argsort(node_alive, kind="stable")
-    xy, node_faces = xy[order], node_faces[order]
-    _draw_disks(ax, xy, node_faces, radius)
-
-    if kind == "periodic-2d":
-        ax.add_patch(Rectangle((0, 0), size[0], size[1], fill=False, lw=1.0, ec="0.2"))
-        ax.set_xlim(0, size[0])
-        ax.set_ylim(0, size[1])
-        ax.set_xlabel("x (node diameters)")
-        ax.set_ylabel("y (node diameters)")
+        fig = Figure(figsize=(7.5, 0.5 + 6.5 * size[1] / size[0]))
         where = f"periodic box {size[0]:g} x {size[1]:g}"
     elif kind == "disk":
-        wall = float(geometry["radius"])
-        ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
-        if zoom_wall:
-            _wall_inset(ax, xy, node_faces, radius, wall)
-        ax.set_xlim(-wall - radius, wall + radius)
-        ax.set_ylim(-wall - radius, wall + radius)
-        ax.set_xlabel("x (node diameters)")
-        ax.set_ylabel("y (node diameters)")
-        where = f"disk of radius {wall:g}"
+        fig = Figure(figsize=(7.5, 7.0))
+        where = f"disk of radius {float(geometry['radius']):g}"
+    elif kind == "periodic-1d":
+        length = float(geometry["length"])
+        rows, row_length, row_gap = _ring_rows(length, float(config.model["node_radius"]))
+        fig = Figure(figsize=(12.0, 2.0 + 12.0 * rows * row_gap / row_length))
+        where = f"ring of length {length:g}"
     else:
-        for r in range(rows):
-            ax.add_patch(
-                Rectangle(
-                    (0, -r * row_gap - radius),
-                    row_length,
-                    2 * radius,
-                    fc="0.95",
-                    ec="0.6",
-                    lw=0.5,
-                    zorder=0,
-                )
-            )
-        ax.set_xlim(-radius, row_length + radius)
-        ax.set_ylim(-(rows - 1) * row_gap - 2 * radius, 2 * radius)
-        ax.set_yticks([-r * row_gap for r in range(rows)])
-        ax.set_yticklabels([f"{r * row_length:g}" for r in range(rows)])
+        raise ValueError(f"unknown geometry kind {kind!r}")
+    ax = fig.add_subplot()
+    colorbar = draw_cells(ax, state, config, color_by=color_by, zoom_wall=zoom_wall)
+    if kind == "periodic-1d":
         ax.set_xlabel("position along the ring, from the row's start (node diameters)")
         ax.set_ylabel("row start")
-        where = f"ring of length {length:g}"
-
+    else:
+        ax.set_xlabel("x (node diameters)")
+        ax.set_ylabel("y (node diameters)")
+    n = len(state)
     alive = int(np.count_nonzero(state.alive))
     ax.set_title(
         title or f"t = {state.time:.1f}: {alive} alive, {n - alive} dead cells ({where})",
@@ -179,11 +114,89 @@ def snapshot(
                 ms=8,
                 label=_clone_label(c),
             )
-            for k, c in enumerate(clones)
+            for k, c in enumerate(config.clones)
         ]
         handles.append(Patch(fc=_DEAD_TINT, ec="0.5", label="dead, shaded by S (grey: S = 0)"))
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
     return save_figure(fig, path, dpi)
+
+
+def draw_cells(
+    ax: Any, state: State, config: Config, *, color_by: str = "clone", zoom_wall: bool = False
+) -> tuple[Any, str] | None:
+    """Draw every cell of `state` into `ax` as its two disks of radius R at the nodes, alive
+    cells on top of dead ones, and set the limits to the domain.
+
+    ``color_by="clone"``: colour = clone; a dead cell is shaded from its clone's colour
+    (S = 1) to light grey (S = 0) by its degradation scale S(E, g_deg) (paper Fig. 2a).
+    ``color_by="orientation"``: in the disk phi_i = 2 (r_hat . e)^2 - 1 (+1 radial,
+    -1 tangential; paper Fig. 5a), elsewhere the backbone angle mod pi; dead cells grey.
+    Periodic box: positions wrapped into [0, Lx) x [0, Ly), disks cut by an edge drawn on
+    both sides, the box outlined. Disk: the wall circle of radius R_c (``zoom_wall``: an
+    inset at (R_c, 0)). 1D ring: stacked rows of 100. Returns (mappable, label) for a colour
+    bar (orientation) or None (clone: the colours are `clone_color`).
+    """
+    radius = float(config.model["node_radius"])
+    geometry = config.geometry
+    n = len(state)
+    clone = state.clone
+    if n and (clone.min() < 0 or clone.max() >= len(config.clones)):
+        raise ValueError(
+            f"state has clone indices up to {clone.max()}, the config has "
+            f"{len(config.clones)} clones"
+        )
+    if color_by not in ("clone", "orientation"):
+        raise ValueError(f"color_by = {color_by!r}: allowed 'clone' or 'orientation'")
+    xy = state.nodes.reshape(2 * n, 2)
+    cell_faces, colorbar = _cell_faces(state, config, color_by)
+    node_faces = np.repeat(cell_faces, 2, axis=0)
+    node_alive = np.repeat(state.alive, 2)
+    kind = geometry["kind"]
+    if kind == "periodic-2d":
+        size = np.asarray(geometry["size"], dtype=np.float64)
+        xy, index = _periodic_images(np.mod(xy, size), size, radius)
+        node_faces, node_alive = node_faces[index], node_alive[index]
+    elif kind == "periodic-1d":
+        length = float(geometry["length"])
+        rows, row_length, row_gap = _ring_rows(length, radius)
+        x = np.mod(xy[:, 0], length)
+        row = np.minimum((x // row_length).astype(np.int64), rows - 1)
+        xy = np.stack([x - row * row_length, -row * row_gap], axis=1)
+    elif kind != "disk":
+        raise ValueError(f"unknown geometry kind {kind!r}")
+    ax.set_aspect("equal")
+    order = np.argsort(node_alive, kind="stable")
+    xy, node_faces = xy[order], node_faces[order]
+    _draw_disks(ax, xy, node_faces, radius)
+    if kind == "periodic-2d":
+        ax.add_patch(Rectangle((0, 0), size[0], size[1], fill=False, lw=1.0, ec="0.2"))
+        ax.set_xlim(0, size[0])
+        ax.set_ylim(0, size[1])
+    elif kind == "disk":
+        wall = float(geometry["radius"])
+        ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
+        if zoom_wall:
+            _wall_inset(ax, xy, node_faces, radius, wall)
+        ax.set_xlim(-wall - radius, wall + radius)
+        ax.set_ylim(-wall - radius, wall + radius)
+    else:
+        for r in range(rows):
+            strip = Rectangle(
+                (0, -r * row_gap - radius), row_length, 2 * radius, fc="0.95", ec="0.6", lw=0.5
+            )
+            strip.set_zorder(0)
+            ax.add_patch(strip)
+        ax.set_xlim(-radius, row_length + radius)
+        ax.set_ylim(-(rows - 1) * row_gap - 2 * radius, 2 * radius)
+        ax.set_yticks([-r * row_gap for r in range(rows)])
+        ax.set_yticklabels([f"{r * row_length:g}" for r in range(rows)])
+    return colorbar
+
+
+def _ring_rows(length: float, radius: float) -> tuple[int, float, float]:
+    """How a ring is laid out: rows of at most `_RING_ROW_LENGTH`, their length and spacing."""
+    rows = max(1, math.ceil(length / _RING_ROW_LENGTH - 1e-9))
+    return rows, length / rows, 4.0 * radius
 
 
 def _cell_faces(

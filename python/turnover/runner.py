@@ -40,6 +40,7 @@ from tqdm import tqdm
 
 from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
+from turnover._files import read_json_document
 from turnover._provenance import __version__, git_commit, now
 from turnover.config import Config
 from turnover.io import observables, trajectory
@@ -473,20 +474,9 @@ def _effective_config(config: Config, seed: int, final_time: float | None) -> Co
 
 def _read_status(out: Path) -> dict[str, Any] | None:
     """status.json of a run directory, or None if there is none."""
-    path = out / STATUS_FILE
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        return None
-    except OSError as e:
-        raise RunDirectoryError(f"{path}: cannot be read ({e.strerror})") from None
-    try:
-        status = json.loads(text)
-    except json.JSONDecodeError:
-        status = None
-    if not isinstance(status, dict) or status.get("format") != STATUS_FORMAT:
-        raise RunDirectoryError(f"{out}: not a turnover run directory ({path} is not ours)")
-    return status
+    return read_json_document(
+        out / STATUS_FILE, RunDirectoryError, STATUS_FORMAT, "turnover run directory"
+    )
 
 
 def _check_resumable(out: Path, config: Config, status: dict[str, Any], seed: int | None) -> int:

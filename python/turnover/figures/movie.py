@@ -32,7 +32,7 @@ def movie(
     with a suffix that format is used (``.mp4`` needs ffmpeg). At most `max_frames` frames,
     evenly spaced. Returns the path written (atomically).
     """
-    from turnover.figures.paper import _draw_state
+    from turnover.plot import draw_cells
 
     out = Path(out)
     if out.suffix == "":
@@ -55,7 +55,7 @@ def movie(
             for i in range(0, n, step):
                 state = read_frame(trajectory, i)
                 ax.clear()
-                _draw_state(ax, state, config, color_by)
+                draw_cells(ax, state, config, color_by=color_by)
                 alive = int(state.alive.sum())
                 ax.set_title(f"t = {state.time:.0f}, {alive} alive cells", fontsize=9)
                 writer.grab_frame()

@@ -12,6 +12,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -21,7 +22,7 @@ from turnover._core import growth_regulation
 from turnover.analysis.competition import competition_matrix, quadrant_counts
 from turnover.analysis.theory import degradation_scale
 from turnover.config import Config
-from turnover.plot import _cell_faces, _draw_disks, save_figure
+from turnover.plot import draw_cells, save_figure
 from turnover.plot_analysis import (
     draw_competition_matrix,
     draw_fitness_series,
@@ -112,35 +113,11 @@ def model_functions_figure(
     return save_figure(fig, path, dpi, pdf=True)
 
 
-def _draw_state(ax: object, state: State, config: Config, color_by: str = "clone") -> None:
-    """Cells as disks into `ax` (without legend), for the multi-panel figures."""
-    faces, _ = _cell_faces(state, config, color_by)
-    r = float(config.model["node_radius"])
-    xy = state.nodes.reshape(-1, 2)
-    node_faces = np.repeat(faces, 2, axis=0)
-    kind = config.geometry["kind"]
-    if kind == "periodic-2d":
-        size = np.asarray(config.geometry["size"], dtype=np.float64)
-        xy = np.mod(xy, size)
-        ax.set_xlim(0, size[0])  # type: ignore[attr-defined]
-        ax.set_ylim(0, size[1])  # type: ignore[attr-defined]
-    elif kind == "disk":
-        wall = float(config.geometry["radius"])
-        from matplotlib.patches import Circle
-
-        ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.2, ec="0.2"))  # type: ignore[attr-defined]
-        ax.set_xlim(-wall - r, wall + r)  # type: ignore[attr-defined]
-        ax.set_ylim(-wall - r, wall + r)  # type: ignore[attr-defined]
-    else:
-        length = float(config.geometry["length"])
-        xy = np.stack([np.mod(xy[:, 0], length), xy[:, 1]], axis=1)
-        ax.set_xlim(0, length)  # type: ignore[attr-defined]
-        ax.set_ylim(-4 * r, 4 * r)  # type: ignore[attr-defined]
-    order = np.argsort(np.repeat(state.alive, 2), kind="stable")
-    _draw_disks(ax, xy[order], node_faces[order], r)
-    ax.set_aspect("equal")  # type: ignore[attr-defined]
-    ax.set_xticks([])  # type: ignore[attr-defined]
-    ax.set_yticks([])  # type: ignore[attr-defined]
+def _draw_state(ax: Any, state: State, config: Config, color_by: str = "clone") -> None:
+    """Cells into a panel of a multi-panel figure: `draw_cells` without ticks or legend."""
+    draw_cells(ax, state, config, color_by=color_by)
+    ax.set_xticks([])
+    ax.set_yticks([])
 
 
 def snapshot_fitness_figure(

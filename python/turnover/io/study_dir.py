@@ -33,8 +33,10 @@ import numpy as np
 import xarray as xr
 
 from turnover._atomic import atomic_write
+from turnover._files import read_json_document
 from turnover._provenance import __version__, git_commit, now
 from turnover.io.observables import ENGINE
+from turnover.runner import STATUS_FILE, STATUS_FORMAT
 from turnover.study import StudyError, label_value
 
 STUDY_FILE = "study.toml"
@@ -46,7 +48,6 @@ DRIVER_LOCK = ".sweep.lock"
 INDEX_FORMAT = "turnover-study"
 INDEX_SCHEMA_VERSION = 1
 OBSERVABLES_FILE = "observables.nc"
-STATUS_FILE = "status.json"
 #: Realisations per dask chunk of `load_study` (a disk study's per-annulus variables: about
 #: 19 MB per chunk of 100 runs of 1201 observations).
 REALISATION_CHUNK = 100
@@ -75,18 +76,9 @@ def json_safe(value: Any) -> Any:
 def read_index(out: str | os.PathLike[str]) -> dict[str, Any] | None:
     """index.json of a study directory, or None if there is none."""
     path = Path(out) / INDEX_FILE
-    try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
+    index = read_json_document(path, StudyError, INDEX_FORMAT, "turnover study directory")
+    if index is None:
         return None
-    except OSError as e:
-        raise StudyError(f"{path}: cannot be read ({e.strerror})") from None
-    try:
-        index = json.loads(text)
-    except json.JSONDecodeError as e:
-        raise StudyError(f"{path}: not valid JSON ({e})") from None
-    if not isinstance(index, dict) or index.get("format") != INDEX_FORMAT:
-        raise StudyError(f"{Path(out)}: not a turnover study directory ({path} is not ours)")
     if index.get("schema_version") != INDEX_SCHEMA_VERSION:
         raise StudyError(
             f"{path}: index schema version {index.get('schema_version')!r}; this turnover "
@@ -103,12 +95,13 @@ def write_index(out: str | os.PathLike[str], index: dict[str, Any]) -> None:
 
 
 def read_run_status(run_dir: Path) -> dict[str, Any] | None:
-    """status.json of a run directory, or None if there is none (or it cannot be parsed)."""
+    """status.json of a run directory, or None if there is none (or it is not a run's)."""
     try:
-        status = json.loads((run_dir / STATUS_FILE).read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError):
+        return read_json_document(
+            run_dir / STATUS_FILE, StudyError, STATUS_FORMAT, "turnover run directory"
+        )
+    except StudyError:
         return None
-    return status if isinstance(status, dict) else None
 
 
 def describe_study(out: str | os.PathLike[str]) -> dict[str, Any]:
