@@ -57,3 +57,20 @@ def test_one_licence():
     text = (ROOT / "LICENSE").read_text(encoding="utf-8")
     assert text.startswith("BSD 3-Clause License")
     assert "license: BSD-3-Clause" in (ROOT / "CITATION.cff").read_text(encoding="utf-8")
+
+
+def test_the_extension_names_the_commit_it_was_built_from(monkeypatch, tmp_path):
+    from turnover import _provenance
+
+    built = turnover._core.build_commit
+    assert re.fullmatch(r"[0-9a-f]{40}(-dirty)?|unknown", built), built
+    # a package outside a turnover checkout (an installed wheel) reports the build's commit
+    fake = tmp_path / "site-packages" / "turnover" / "_provenance.py"
+    fake.parent.mkdir(parents=True)
+    fake.touch()
+    monkeypatch.setattr(_provenance, "__file__", str(fake))
+    _provenance.git_commit.cache_clear()
+    try:
+        assert _provenance.git_commit() == built
+    finally:
+        _provenance.git_commit.cache_clear()

@@ -11,6 +11,8 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+#: The git commit the extension was built from ("-dirty" if the tree differed; "unknown").
+build_commit: str
 
 class ConfigError(ValueError):
     """A configuration value is missing, unknown, of the wrong type or out of range."""

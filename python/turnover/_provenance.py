@@ -9,21 +9,22 @@ import functools
 import subprocess
 from pathlib import Path
 
-from turnover._core import __version__
+from turnover._core import __version__, build_commit
 
 
 @functools.cache
 def git_commit() -> str:
-    """The commit of the source tree this package was installed from (editable installs).
+    """The commit of the source tree this package runs from: ``<40 hex digits>``, with
+    ``-dirty`` appended when tracked files differ from it.
 
-    ``<40 hex digits>``, with ``-dirty`` appended when tracked files differ from it, or
-    ``"unknown"`` when the package does not sit in a turnover git checkout (e.g. a wheel) or
-    git is not available.
+    An editable install asks git about its checkout now; an installed wheel reports the
+    commit its extension was built from (`turnover._core.build_commit`, ``"unknown"`` when it
+    was built outside a git checkout).
     """
     package = Path(__file__).resolve().parent
     root = package.parent.parent  # python/turnover -> repository root
     if not (root / "crates" / "turnover-core").is_dir():
-        return "unknown"
+        return build_commit
     try:
         head = subprocess.run(
             ["git", "-C", str(root), "rev-parse", "HEAD"],
@@ -40,9 +41,9 @@ def git_commit() -> str:
             check=True,
         ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
-        return "unknown"
+        return build_commit
     if len(head) != 40:
-        return "unknown"
+        return build_commit
     return f"{head}-dirty" if dirty else head
 
 

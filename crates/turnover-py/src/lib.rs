@@ -419,6 +419,7 @@ impl Engine {
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add("__version__", turnover_core::VERSION)?;
+    m.add("build_commit", env!("TURNOVER_BUILD_COMMIT"))?;
     m.add("ConfigError", py.get_type::<ConfigError>())?;
     m.add("CheckpointError", py.get_type::<CheckpointError>())?;
     m.add("SimulationError", py.get_type::<SimulationError>())?;
