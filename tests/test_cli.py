@@ -13,6 +13,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pandas as pd
 import pytest
 from click.testing import CliRunner
 
@@ -309,6 +310,11 @@ def test_figures_pid_samples_per_realisation(tiny_demo, tmp_path):
     pid = record["pid"]["2D periodic"]
     assert pid["n"] == 3
     assert pid["definition"].startswith("one per realisation")
+    table = pd.read_csv(tmp_path / "f" / "pid-2D-periodic.csv")
+    assert len(table) == 2
+    for atom in ("redundancy", "unique1", "unique2", "synergy"):
+        assert (table[f"{atom}_null_lo"] <= table[f"{atom}_null_hi"]).all()
+        assert table[[atom, f"{atom}_null_mean"]].notna().all().all()
     assert json.loads((out / "figures" / "figures.json").read_text())["pid"]["2D periodic"][
         "definition"
     ].startswith("one per non-neutral pair")

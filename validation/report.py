@@ -10,6 +10,7 @@ error (ensemble or block average, as the tables give it).
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -103,12 +104,61 @@ def competition(figures: Path) -> None:
                 f"{row.get('d_rho', np.nan):+.4f} | {row.get('d_p', np.nan):+.4f} |"
             )
         non_neutral = pairs[pairs["E_H"] != pairs["E_L"]]
+        n = len(non_neutral)
         wins = int((non_neutral["fitness"] > 0.5).sum())
         significant = int(((non_neutral["fitness"] - 0.5) / non_neutral["fitness_err"] > 2).sum())
+        z_pooled = (non_neutral["fitness"] - 0.5) / (pooled / np.sqrt(non_neutral["n"]))
         print(
-            f"\nhigher E ahead at t_f in {wins} of {len(non_neutral)} non-neutral pairs "
-            f"({significant} by more than 2 standard errors).\n"
+            f"\nhigher E ahead at t_f in {wins} of {n} non-neutral pairs "
+            f"({significant} by more than 2 standard errors; with the pooled neutral spread "
+            f"{int((z_pooled > 2).sum())} ahead and {int((z_pooled < -2).sum())} behind by more "
+            f"than 2 sigma); sign test, one-sided p = {sign_test(wins, n):.2g}.\n"
         )
+        if n >= 5:
+            fitness = non_neutral["fitness"].to_numpy()
+            d_e = (non_neutral["E_H"] - non_neutral["E_L"]).to_numpy()
+            print(
+                f"Spearman rank correlation of N_H/N^t at t_f over the non-neutral pairs with "
+                f"E_H - E_L {spearman(d_e, fitness):+.2f}, with Delta rho_h "
+                f"{spearman(non_neutral['d_rho'].to_numpy(), fitness):+.2f}, with Delta P_h "
+                f"{spearman(non_neutral['d_p'].to_numpy(), fitness):+.2f}; mean N_H/N^t "
+                f"{fitness.mean():.3f} ± {fitness.std(ddof=1) / np.sqrt(n):.3f}.\n"
+            )
+
+
+def sign_test(wins: int, n: int) -> float:
+    """P(at least `wins` of `n` fair coin flips come up heads)."""
+    return sum(math.comb(n, k) for k in range(wins, n + 1)) / 2**n if n else float("nan")
+
+
+def pid(figures: Path) -> None:
+    print("## Claim 6: PID over time\n")
+    print(
+        "Times with the atom above the 95 % line of its permutation null (5 % expected by "
+        "chance), and the atom at the last time against its null band.\n"
+    )
+    print("| sample set | atom | above null | at the last time | null band (5-95 %) |")
+    print("| --- | --- | --- | --- | --- |")
+    for path in sorted(figures.glob("pid-*.csv")):
+        table = pd.read_csv(path)
+        for atom in ("unique1", "unique2", "redundancy", "synergy"):
+            if f"{atom}_null_hi" not in table:
+                continue
+            above = int((table[atom] > table[f"{atom}_null_hi"]).sum())
+            last = table.iloc[-1]
+            print(
+                f"| {path.stem[4:]} | {ATOM_NAMES[atom]} | {above} of {len(table)} | "
+                f"{last[atom]:.3f} | {last[f'{atom}_null_lo']:.3f}-{last[f'{atom}_null_hi']:.3f} |"
+            )
+    print()
+
+
+ATOM_NAMES = {
+    "unique1": "unique Delta rho_h",
+    "unique2": "unique Delta P_h",
+    "redundancy": "redundancy",
+    "synergy": "synergy",
+}
 
 
 def disk(figures: Path) -> None:
@@ -145,6 +195,7 @@ def main() -> None:
     homeostasis(figures)
     competition(figures)
     disk(figures)
+    pid(figures)
 
 
 if __name__ == "__main__":

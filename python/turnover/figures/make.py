@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from turnover._atomic import atomic_write
@@ -356,9 +357,7 @@ def make_figures(
                 results[label] = result
                 keys = ("n", "definition", "bins", "mode", "n_perm", "dropped")
                 report.pid[label] = {k: result.attrs.get(k) for k in keys}
-                _csv(
-                    result["value"].to_pandas(), out / f"pid-{label.replace(' ', '-')}.csv", report
-                )
+                _csv(_pid_table(result), out / f"pid-{label.replace(' ', '-')}.csv", report)
         if not results:
             raise _Skip("no sample set with enough non-neutral pairs")
         return paper.pid_figure(out / "fig6-pid.png", results)
@@ -401,6 +400,16 @@ def make_figures(
 
 class _Skip(Exception):
     """A figure the studies do not support; the message says why."""
+
+
+def _pid_table(result: xr.Dataset) -> pd.DataFrame:
+    """The atoms over time with their null band: columns `atom`, `atom_null_lo`,
+    `atom_null_hi`, `atom_null_mean` (bits), one row per time."""
+    parts = [result["value"].to_pandas()]
+    for name in ("null_lo", "null_hi", "null_mean"):
+        part = result[name].to_pandas()
+        parts.append(part.rename(columns=lambda atom, name=name: f"{atom}_{name}"))
+    return pd.concat(parts, axis=1)
 
 
 def _csv(table: Any, path: Path, report: FigureReport) -> None:
