@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 turnover_bin=${TURNOVER:-.venv/bin/turnover}
 workers=${1:-2}
-for study in sensitivity-growth sensitivity-w1; do
+for study in sensitivity-growth sensitivity-w1 sensitivity-rate sensitivity-steepness; do
   out=validation/data/$study
   resume=()
   [[ -e $out/index.json ]] && resume=(--resume)
