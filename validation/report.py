@@ -104,24 +104,27 @@ def competition(figures: Path) -> None:
                 f"{row.get('d_rho', np.nan):+.4f} | {row.get('d_p', np.nan):+.4f} |"
             )
         non_neutral = pairs[pairs["E_H"] != pairs["E_L"]]
-        n = len(non_neutral)
-        wins = int((non_neutral["fitness"] > 0.5).sum())
+        # the sign test drops ties and pairs without a finished run
+        decided = non_neutral[np.isfinite(non_neutral["fitness"]) & (non_neutral["fitness"] != 0.5)]
+        n = len(decided)
+        wins = int((decided["fitness"] > 0.5).sum())
         significant = int(((non_neutral["fitness"] - 0.5) / non_neutral["fitness_err"] > 2).sum())
         z_pooled = (non_neutral["fitness"] - 0.5) / (pooled / np.sqrt(non_neutral["n"]))
         print(
             f"\nhigher E ahead at t_f in {wins} of {n} non-neutral pairs "
             f"({significant} by more than 2 standard errors; with the pooled neutral spread "
             f"{int((z_pooled > 2).sum())} ahead and {int((z_pooled < -2).sum())} behind by more "
-            f"than 2 sigma); sign test, one-sided p = {sign_test(wins, n):.2g}.\n"
+            f"than 2 sigma); sign test, one-sided p = {sign_test(wins, n):.2g} (the pairs "
+            "share clones, so they are not independent).\n"
         )
-        if n >= 5:
-            fitness = non_neutral["fitness"].to_numpy()
-            d_e = (non_neutral["E_H"] - non_neutral["E_L"]).to_numpy()
+        if n >= 5 and {"d_rho", "d_p"} <= set(decided):
+            fitness = decided["fitness"].to_numpy()
+            d_e = (decided["E_H"] - decided["E_L"]).to_numpy()
             print(
                 f"Spearman rank correlation of N_H/N^t at t_f over the non-neutral pairs with "
                 f"E_H - E_L {spearman(d_e, fitness):+.2f}, with Delta rho_h "
-                f"{spearman(non_neutral['d_rho'].to_numpy(), fitness):+.2f}, with Delta P_h "
-                f"{spearman(non_neutral['d_p'].to_numpy(), fitness):+.2f}; mean N_H/N^t "
+                f"{spearman(decided['d_rho'].to_numpy(), fitness):+.2f}, with Delta P_h "
+                f"{spearman(decided['d_p'].to_numpy(), fitness):+.2f}; mean N_H/N^t "
                 f"{fitness.mean():.3f} ± {fitness.std(ddof=1) / np.sqrt(n):.3f}.\n"
             )
 
@@ -141,9 +144,10 @@ def pid(figures: Path) -> None:
     print("| --- | --- | --- | --- | --- |")
     for path in sorted(figures.glob("pid-*.csv")):
         table = pd.read_csv(path)
+        if "unique1_null_hi" not in table:
+            print(f"| {path.stem[4:]} | (a table without its null band: rerun turnover figures) |")
+            continue
         for atom in ("unique1", "unique2", "redundancy", "synergy"):
-            if f"{atom}_null_hi" not in table:
-                continue
             above = int((table[atom] > table[f"{atom}_null_hi"]).sum())
             last = table.iloc[-1]
             print(

@@ -2,19 +2,27 @@
 //! that outputs of an installed wheel name their source, not only the version; `-dirty`
 //! when the code (not the docs or data) differs from that commit.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// What is built into the package: a change elsewhere (docs, data) does not make it dirty.
 const CODE: [&str; 5] = ["crates", "python", "Cargo.toml", "Cargo.lock", "pyproject.toml"];
 
 fn git(root: &Path, args: &[&str]) -> Option<String> {
-    let out = Command::new("git").arg("-C").arg(root).args(args).output().ok()?;
+    // --no-optional-locks: `git status` must not rewrite the index this script watches
+    let out = Command::new("git").args(["--no-optional-locks", "-C"]).arg(root).args(args).output().ok()?;
     out.status.success().then(|| String::from_utf8_lossy(&out.stdout).trim().to_string())
 }
 
 fn main() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = root.canonicalize().unwrap_or(root);
+    // sources without their own checkout (an sdist, even inside another repository): unknown
+    let toplevel = git(&root, &["rev-parse", "--show-toplevel"]).map(PathBuf::from);
+    if toplevel.and_then(|t| t.canonicalize().ok()).as_deref() != Some(root.as_path()) {
+        println!("cargo:rustc-env=TURNOVER_BUILD_COMMIT=unknown");
+        return;
+    }
     // a commit, a checkout or an edit of the code makes the next build record it again
     let mut ls_files = vec!["ls-files", "--"];
     ls_files.extend(CODE);

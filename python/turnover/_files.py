@@ -29,7 +29,9 @@ def read_json_document(
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         return None
-    except (OSError, UnicodeDecodeError) as e:
+    except OSError as e:
+        raise error(f"{path}: cannot be read ({e.strerror})") from None
+    except UnicodeDecodeError as e:
         raise error(f"{path}: cannot be read ({e})") from None
     try:
         document = json.loads(text)

@@ -9,7 +9,11 @@ import functools
 import subprocess
 from pathlib import Path
 
-from turnover._core import __version__, build_commit
+from turnover import _core
+from turnover._core import __version__
+
+#: The commit the extension was built from (an extension older than this attribute: unknown).
+build_commit: str = getattr(_core, "build_commit", "unknown")
 
 
 @functools.cache
@@ -17,33 +21,34 @@ def git_commit() -> str:
     """The commit of the source tree this package runs from: ``<40 hex digits>``, with
     ``-dirty`` appended when tracked files differ from it.
 
-    An editable install asks git about its checkout now; an installed wheel reports the
-    commit its extension was built from (`turnover._core.build_commit`, ``"unknown"`` when it
-    was built outside a git checkout).
+    An editable install asks git about its checkout now (``"unknown"`` if git fails); an
+    installed wheel reports the commit its extension was built from
+    (`turnover._core.build_commit`, ``"unknown"`` when it was built outside a git checkout).
     """
     package = Path(__file__).resolve().parent
     root = package.parent.parent  # python/turnover -> repository root
     if not (root / "crates" / "turnover-core").is_dir():
         return build_commit
+    git = ["git", "--no-optional-locks", "-C", str(root)]  # never rewrite the index
     try:
         head = subprocess.run(
-            ["git", "-C", str(root), "rev-parse", "HEAD"],
+            [*git, "rev-parse", "HEAD"],
             capture_output=True,
             text=True,
             timeout=10,
             check=True,
         ).stdout.strip()
         dirty = subprocess.run(
-            ["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+            [*git, "status", "--porcelain", "--untracked-files=no"],
             capture_output=True,
             text=True,
             timeout=10,
             check=True,
         ).stdout.strip()
     except (OSError, subprocess.SubprocessError):
-        return build_commit
+        return "unknown"
     if len(head) != 40:
-        return build_commit
+        return "unknown"
     return f"{head}-dirty" if dirty else head
 
 

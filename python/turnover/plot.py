@@ -142,8 +142,8 @@ def draw_cells(
     clone = state.clone
     if n and (clone.min() < 0 or clone.max() >= len(config.clones)):
         raise ValueError(
-            f"state has clone indices up to {clone.max()}, the config has "
-            f"{len(config.clones)} clones"
+            f"state has clone indices {clone.min()} to {clone.max()}, the config has "
+            f"{len(config.clones)} clones (indices 0 to {len(config.clones) - 1})"
         )
     if color_by not in ("clone", "orientation"):
         raise ValueError(f"color_by = {color_by!r}: allowed 'clone' or 'orientation'")
