@@ -334,3 +334,41 @@ def test_validation_report_reads_the_figure_tables(tiny_demo, capsys):
     assert "### periodic-2d" in text
     assert "### disk" in text
     assert "| 20 | 0 |" in text  # the pair 20 vs 0 in the competition table
+
+
+def test_figures_of_a_study_with_a_sweep_axis_need_a_selection(tmp_path):
+    study = tmp_path / "sweep.toml"
+    study.write_text(
+        TINY_STUDY.format(kind="swept", geometry='kind = "periodic-2d"\nsize = [6.0, 6.0]')
+        .replace("pairs = [[20, 0], [2, -20], [20, 5], [0, 0]]", "pairs = [[20, 0]]")
+        .replace("homeostasis = true", "homeostasis = false")
+        .replace("final_time = 100.0", "final_time = 4.0")
+        + "\n[sweep]\nmodel.growth_rate = [0.1, 0.2]\n"
+    )
+    out = tmp_path / "study"
+    swept = CliRunner().invoke(
+        main, ["sweep", str(study), "--out", str(out), "--scheduler", "synchronous"]
+    )
+    assert swept.exit_code == 0, swept.output
+
+    def figures(*extra):
+        return CliRunner().invoke(main, ["figures", str(out), "--out", str(tmp_path / "f"), *extra])
+
+    refused = figures()
+    assert refused.exit_code == 1
+    assert "sweeps model.growth_rate (0.1, 0.2)" in refused.output
+    assert "--select model.growth_rate=0.1" in refused.output
+    assert "Traceback" not in refused.output
+    for extra, message in (
+        (["--select", "model.growth_rate=0.3"], "no state point has model.growth_rate=0.3"),
+        (["--select", "dt=0.001"], "select dt: the study sweeps model.growth_rate"),
+        (["--select", "model.growth_rate"], "allowed KEY=VALUE"),
+    ):
+        result = figures(*extra)
+        assert result.exit_code != 0
+        assert message in result.output, result.output
+    chosen = figures("--select", "model.growth_rate=0.2")
+    assert chosen.exit_code == 0, chosen.output
+    assert "the state points with model.growth_rate = 0.2" in chosen.output
+    pairs = pd.read_csv(tmp_path / "f" / "pairs-periodic-2d.csv")
+    assert list(pairs["point"]) == ["H=20,L=0,model.growth_rate=0.2"]

@@ -7,7 +7,8 @@
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
                    [--resume] [--quiet]
     turnover demo --out DIR [--study FILE]... [--scale S] [--workers N] [--overwrite]
-    turnover figures STUDY_DIR... --out DIR [--pid-permutations N] [--pid-times N]
+    turnover figures STUDY_DIR... --out DIR [--select KEY=VALUE]... [--pid-permutations N]
+                     [--pid-times N]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
 read) print one line and exit with status 1, without a traceback; Ctrl-C exits with 130.
@@ -432,12 +433,21 @@ def demo(
     show_default=True,
     help="One PID sample per non-neutral pair (its ensemble-mean fitness) or per realisation.",
 )
+@click.option(
+    "--select",
+    "select",
+    metavar="KEY=VALUE",
+    multiple=True,
+    help="For a study with sweep axes: the value of a swept parameter to show, e.g. "
+    "--select dt=0.002 (repeatable, one per axis).",
+)
 def figures(
     studies: tuple[Path, ...],
     out: Path,
     pid_permutations: int,
     pid_times: int,
     pid_samples: str,
+    select: tuple[str, ...],
 ) -> None:
     """Analyse the studies in STUDY_DIR... (one per geometry, from turnover sweep) and write
     the paper's figures into DIR, saying what was skipped and why.
@@ -447,6 +457,14 @@ def figures(
     """
     from turnover.figures import make_figures
 
+    chosen: dict[str, str] = {}
+    for item in select:
+        key, sep, value = item.partition("=")
+        if not sep or not key or not value:
+            raise click.BadParameter(
+                f"{item!r}: allowed KEY=VALUE, e.g. dt=0.002", param_hint="--select"
+            )
+        chosen[key.strip()] = value.strip()
     with (
         _one_line_errors(out, hint="check the study directories"),
         tqdm(desc="figures", unit=" step", dynamic_ncols=True) as bar,
@@ -462,6 +480,7 @@ def figures(
             pid_permutations=pid_permutations,
             pid_times=pid_times,
             pid_definition=pid_samples,
+            select=chosen,
             progress=step,
         )
     _print_report(report)

@@ -12,7 +12,7 @@ from __future__ import annotations
 import json
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -74,10 +74,21 @@ class _Study:
     config: Config
 
 
-def _load(path: Path, report: FigureReport) -> _Study:
+def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study:
     index = read_index(path)
     if index is None:
         raise StudyError(f"{path}: not a turnover study directory (no index.json)")
+    axes = _sweep_axes(index)
+    for key in select:
+        if key not in axes:
+            swept = ", ".join(axes) if axes else "no parameter"
+            raise StudyError(f"{path}: select {key}: the study sweeps {swept}")
+    for key, values in axes.items():
+        if len(values) > 1 and key not in select:
+            raise StudyError(
+                f"{path}: the study sweeps {key} ({', '.join(values)}); the figures show one "
+                f"value of each swept parameter: select one, e.g. --select {key}={values[0]}"
+            )
     loaded: dict[str, xr.Dataset | None] = {}
     for kind in ("homeostasis", "competition"):
         if not any(p["kind"] == kind for p in index["points"]):
@@ -89,6 +100,7 @@ def _load(path: Path, report: FigureReport) -> _Study:
             report.skipped.append((f"{path.name}: {kind} runs", str(e)))
             loaded[kind] = None
             continue
+        ds = _select(ds, select, path)
         missing = int((~ds["finished"].values).sum())
         if missing:
             report.notes.append(
@@ -99,6 +111,9 @@ def _load(path: Path, report: FigureReport) -> _Study:
     first = next((d for d in loaded.values() if d is not None), None)
     if first is None:
         raise StudyError(f"{path}: no run of the study has finished")
+    if select:
+        chosen = ", ".join(f"{k} = {v}" for k, v in select.items())
+        report.notes.append(f"{path}: the state points with {chosen}")
     return _Study(
         path,
         str(first.attrs["geometry"]),
@@ -106,6 +121,36 @@ def _load(path: Path, report: FigureReport) -> _Study:
         loaded["competition"],
         Config.from_toml_text(first.attrs["config"]),
     )
+
+
+def _sweep_axes(index: dict[str, Any]) -> dict[str, list[str]]:
+    """The sweep axes of a study and their values (as text), from its index."""
+    axes: dict[str, list[str]] = {}
+    for point in index["points"]:
+        for key, value in point["axes"].items():
+            values = axes.setdefault(key, [])
+            if str(value) not in values:
+                values.append(str(value))
+    return axes
+
+
+def _select(ds: xr.Dataset, select: Mapping[str, str], path: Path) -> xr.Dataset:
+    """The state points of `ds` whose sweep coordinates have the selected values."""
+    keep = np.ones(ds.sizes["point"], dtype=bool)
+    for key, text in select.items():
+        values = ds[key].values
+        if np.issubdtype(values.dtype, np.number):
+            try:
+                wanted = float(text)
+            except ValueError:
+                raise StudyError(f"{path}: select {key}={text}: {key} is a number") from None
+            keep &= np.isclose(values.astype(float), wanted, rtol=1e-12, atol=0.0)
+        else:
+            keep &= values.astype(str) == text
+    if not keep.any():
+        chosen = ", ".join(f"{k}={v}" for k, v in select.items())
+        raise StudyError(f"{path}: no state point has {chosen}")
+    return ds.isel(point=np.flatnonzero(keep))
 
 
 #: Where a snapshot or movie is taken from first: the 2D box shows the most.
@@ -136,6 +181,7 @@ def make_figures(
     pid_permutations: int = 200,
     pid_definition: str = "pair-mean",
     movie_frames: int = 200,
+    select: Mapping[str, str] | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> FigureReport:
     """Analyse the studies and write every figure they support into `out`.
@@ -152,6 +198,8 @@ def make_figures(
         pid_definition: what one PID sample is, ``"pair-mean"`` or ``"realisation"``
             (`pid_samples`).
         movie_frames: most frames of the movie.
+        select: one value per sweep axis of the studies (``{"dt": "0.002"}``): the figures
+            show those state points. A study that sweeps a parameter needs a value for it.
         progress: called with a short text before each step.
     """
     out = Path(out)
@@ -161,7 +209,7 @@ def make_figures(
     by_geometry: dict[str, _Study] = {}
     for path in map(Path, studies):
         say(f"loading {path}")
-        study = _load(path, report)
+        study = _load(path, report, select or {})
         if study.geometry in by_geometry:
             report.notes.append(f"{path}: a second {study.geometry} study; only the first is used")
             continue
