@@ -218,7 +218,15 @@ def load_study(
         with xr.open_dataset(first, engine=ENGINE) as ds:
             templates.append(ds.drop_vars("degradation_factor", errors="ignore").load())
     reference = next(t for t in templates if t is not None)
-    _check_stackable(out, points, templates, reference)
+    # a study grown over turnover versions: a variable that some runs lack (a newer
+    # observable) is NaN there
+    variables: dict[str, xr.DataArray] = {}
+    for t in templates:
+        if t is not None:
+            for name, var in t.data_vars.items():
+                variables.setdefault(name, var)
+    partial = {n for n in variables if any(t is not None and n not in t for t in templates)}
+    _check_stackable(out, points, templates, variables)
     times = reference["time"].values
     for t in templates:
         if t is not None and not np.array_equal(t["time"].values, times):
@@ -232,9 +240,13 @@ def load_study(
     padded = bool(missing) or any(p is not None for p in positions)
 
     data_vars = {}
-    for name, var in reference.data_vars.items():
-        dtype = np.dtype(np.float64) if padded and var.dtype.kind in "iub" else var.dtype
+    for name, var in variables.items():
+        widen = (padded or name in partial) and var.dtype.kind in "iub"
+        dtype = np.dtype(np.float64) if widen else var.dtype
         rest = var.shape[1:]
+        attrs = dict(var.attrs)
+        if name in partial:
+            attrs["missing"] = "NaN for runs of a turnover version without this observable"
         blocks = [
             [
                 dask.array.from_delayed(
@@ -251,22 +263,25 @@ def load_study(
         stacked = dask.array.concatenate(
             [dask.array.concatenate(b, axis=1) for b in blocks], axis=0
         )
-        data_vars[name] = xr.Variable(("point", "realisation", *var.dims), stacked, var.attrs)
+        data_vars[name] = xr.Variable(("point", "realisation", *var.dims), stacked, attrs)
 
     coords: dict[str, Any] = {"time": ("time", times, reference["time"].attrs)}
     for name, coord in reference.coords.items():
         if name == "time":
             continue
-        values = [coord.values if t is None else t[name].values for t in templates]
+        values = [
+            t[name].values if t is not None and name in t.coords else coord.values
+            for t in templates
+        ]
         if "time" in coord.dims:
-            if all(t is None or t[name].equals(coord) for t in templates) and not any(
-                p is not None for p in positions
-            ):
+            if all(
+                t is None or name not in t.coords or t[name].equals(coord) for t in templates
+            ) and not any(p is not None for p in positions):
                 coords[name] = (coord.dims, coord.values, coord.attrs)
             else:  # e.g. step when dt differs between state points
                 grid = np.full((n_points, len(times)), -1, dtype=coord.dtype)
                 for i, t in enumerate(templates):
-                    if t is not None:
+                    if t is not None and name in t.coords:
                         grid[i, np.searchsorted(times, t["time"].values)] = t[name].values
                 coords[name] = (("point", *coord.dims), grid, coord.attrs)
         elif all(np.array_equal(v, coord.values) for v in values):
@@ -310,20 +325,24 @@ def load_study(
 
 
 def _check_stackable(
-    out: Path, points: list[dict[str, Any]], templates: list[Any], reference: xr.Dataset
+    out: Path,
+    points: list[dict[str, Any]],
+    templates: list[Any],
+    variables: dict[str, xr.DataArray],
 ) -> None:
-    """The state points must have the same variables with the same dimensions (apart from
-    time): e.g. not two annulus counts."""
+    """The state points must share their variables' dimensions (apart from time): e.g. not
+    two annulus counts, not a 1D and a disk geometry."""
+    geometries = {t.attrs.get("geometry") for t in templates if t is not None}
+    if len(geometries) > 1:
+        raise StudyError(
+            f"{out}: cannot stack state points of different geometries "
+            f"({', '.join(sorted(map(str, geometries)))})"
+        )
     for point, t in zip(points, templates, strict=True):
         if t is None:
             continue
-        if set(t.data_vars) != set(reference.data_vars):
-            raise StudyError(
-                f"{out}: cannot stack {point['label']} with the other state points: its runs "
-                "have other variables (another geometry?)"
-            )
         for name, var in t.data_vars.items():
-            other = reference[name]
+            other = variables[name]
             if var.dims != other.dims or var.shape[1:] != other.shape[1:] or var.dims[0] != "time":
                 raise StudyError(
                     f"{out}: cannot stack {point['label']} with the other state points: "
@@ -349,6 +368,10 @@ def _read_block(
         if path is None:
             continue
         with h5py.File(path, "r") as f:
+            if name not in f and dtype.kind == "f":
+                continue  # an observable of a later turnover version: NaN
+            if name not in f:
+                raise StudyError(f"{path}: has no {name}, which other runs of its state point have")
             data = f[name][()]
         expected = length if positions is None else len(positions)
         if data.shape != (expected, *rest):
