@@ -96,6 +96,9 @@ def competition(figures: Path) -> None:
         )
         print("| --- | --- | --- | --- | --- | --- | --- | --- |")
         for _, row in pairs.iterrows():
+            if row["n"] == 0:
+                print(f"| {row['E_H']:g} | {row['E_L']:g} | (no finished run) | | | 0 | | |")
+                continue
             z = (row["fitness"] - 0.5) / row["fitness_err"]
             z_pooled = (row["fitness"] - 0.5) / (pooled / np.sqrt(row["n"]))
             print(
@@ -108,8 +111,8 @@ def competition(figures: Path) -> None:
         decided = non_neutral[np.isfinite(non_neutral["fitness"]) & (non_neutral["fitness"] != 0.5)]
         n = len(decided)
         wins = int((decided["fitness"] > 0.5).sum())
-        significant = int(((non_neutral["fitness"] - 0.5) / non_neutral["fitness_err"] > 2).sum())
-        z_pooled = (non_neutral["fitness"] - 0.5) / (pooled / np.sqrt(non_neutral["n"]))
+        significant = int(((decided["fitness"] - 0.5) / decided["fitness_err"] > 2).sum())
+        z_pooled = (decided["fitness"] - 0.5) / (pooled / np.sqrt(decided["n"]))
         print(
             f"\nhigher E ahead at t_f in {wins} of {n} non-neutral pairs "
             f"({significant} by more than 2 standard errors; with the pooled neutral spread "
