@@ -447,6 +447,30 @@ def test_load_study_of_runs_from_versions_with_other_observables(local_cluster, 
         turnover.load_study(out).count_total.compute()
 
 
+def test_a_study_resumed_with_a_later_final_time_extends_its_runs(tmp_path):
+    short, long = tmp_path / "short.toml", tmp_path / "long.toml"
+    short.write_text(TINY_STUDY)
+    long.write_text(TINY_STUDY.replace("final_time = 3.0", "final_time = 5.0"))
+    out = tmp_path / "study"
+    assert sweep(short, out, scheduler="synchronous", progress=False).failed == {}
+    before = turnover.load_study(out).count_total.compute()
+    result = sweep(long, out, resume=True, scheduler="synchronous", progress=False)
+    assert (result.total, result.computed, result.failed) == (6, 6, {})
+    ds = turnover.load_study(out)
+    assert float(ds.time[-1]) == 5.0
+    assert identical(ds.count_total.sel(time=before.time).values, before.values)
+    # the same as a study run to t = 5 from the start
+    direct = tmp_path / "direct"
+    assert sweep(long, direct, scheduler="synchronous", progress=False).failed == {}
+    assert identical(ds.count_total.values, turnover.load_study(direct).count_total.values)
+    index = json.loads((out / "index.json").read_text())
+    assert {e["state"] for e in index["runs"].values()} == {"finished"}
+    again = sweep(long, out, resume=True, scheduler="synchronous", progress=False)
+    assert (again.computed, again.skipped) == (0, 6)
+    with pytest.raises(StudyError, match="would shorten it"):
+        sweep(short, out, resume=True, scheduler="synchronous", progress=False)
+
+
 def test_the_command_line(tiny_toml, tmp_path, monkeypatch):
     monkeypatch.setattr("turnover.sweep.CONNECT_TIMEOUT", 1)
     out = tmp_path / "study"

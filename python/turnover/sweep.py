@@ -22,7 +22,9 @@ that fails for good (e.g. a `SimulationError`) is recorded as failed and the oth
 
 The driver keeps the study index (index.json, `turnover.io.study_dir`): every run's state and,
 once finished, the SHA-256 of its observables.nc. With ``resume=True`` the finished runs are
-verified against it and skipped. docs/sweeps.md describes the directory and its guarantees.
+verified against it and skipped; a study resumed with a later ``run.final_time`` continues its
+finished runs from their ends to the new time (the earlier times stay bit for bit).
+docs/sweeps.md describes the directory and its guarantees.
 """
 
 from __future__ import annotations
@@ -76,8 +78,10 @@ EVENT_TOPIC = "turnover-sweep"
 LOCK_POLL = 0.5
 INDEX_EVERY = 2.0
 CONNECT_TIMEOUT = 30
-#: Config keys that may differ between a study directory and the study that resumes it.
+#: Config keys that may differ between a study directory and the study that resumes it
+#: (``run.final_time`` only later: the finished runs are then extended).
 RESUME_FREE_KEYS = frozenset({"threads"})
+EXTENSIBLE_KEY = "run.final_time"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -197,7 +201,8 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
         _event({"run": run_id, "event": "start"})
         try:
             cfg = Config.from_toml_text(config, source=f"{run_id} config")
-            run(cfg, path, seed, resume=True, progress=False)
+            final_time = float(cfg.run["final_time"])
+            run(cfg, path, seed, resume=True, final_time=final_time, progress=False)
         except (SimulationError, ConfigError) as e:
             result = {"state": "failed", "error": f"{type(e).__name__}: {e}"}
         except BaseException as e:
@@ -207,7 +212,7 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
             result = {
                 "state": "finished",
                 "sha256": sha256_file(path / OBSERVABLES_FILE),
-                "computed": state_before != "finished",
+                "computed": state_before != "finished" or float(before["final_time"]) < final_time,
             }
         result.update(
             attempt,
@@ -433,8 +438,17 @@ def _check_same_study(study: Study, existing: dict[str, Any], out: Path) -> None
                 f"{out}: holds the state point {old['label']}, which this study does not have; "
                 f"{again}"
             )
-        differing = config_differences(Config.from_toml_text(old["config"]), new.config)
-        differing -= RESUME_FREE_KEYS
+        before = Config.from_toml_text(old["config"])
+        differing = config_differences(before, new.config) - RESUME_FREE_KEYS
+        if EXTENSIBLE_KEY in differing:
+            was, now_ = float(before.run["final_time"]), float(new.config.run["final_time"])
+            if now_ < was:
+                raise StudyError(
+                    f"{out}: the state point {old['label']} runs to t = {was:g}; a study "
+                    f"resumed with run.final_time = {now_:g} would shorten it (extending is "
+                    f"allowed, shortening is not); {again}"
+                )
+            differing.discard(EXTENSIBLE_KEY)
         if differing:
             raise StudyError(
                 f"{out}: the state point {old['label']} was run with another config (it "
@@ -471,6 +485,7 @@ def _scan(study: Study, out: Path, runs: list[Realisation], index: dict[str, Any
             entry["state"] = str(status.get("state"))
             todo.append(r)
             continue
+        extend = float(status["final_time"]) < float(r.point.config.run["final_time"])
         try:
             digest = sha256_file(path / OBSERVABLES_FILE)
         except OSError as e:
@@ -485,6 +500,10 @@ def _scan(study: Study, out: Path, runs: list[Realisation], index: dict[str, Any
                 f"in {INDEX_FILE} ({recorded[:12]}...): the file changed after the run finished; "
                 "move the run directory away to compute the run again"
             )
+        if extend:  # the study now runs longer: continue the run from its end
+            entry.update(state="extending", sha256=None)
+            todo.append(r)
+            continue
         entry.update(state="finished", sha256=digest)
     return todo
 
