@@ -67,7 +67,7 @@ def test_the_defaults_are_the_specs():
     """Spec section 10 (parameter table) and the issue's config example."""
     cfg = Config(clones=two_clones())
     m = cfg.model
-    assert cfg.dt == 1e-3
+    assert cfg.dt == 2e-3  # the one default that departs from the spec's 1e-3: decision 0012
     assert m["node_radius"] == 0.5
     assert m["hertz_stiffness"] == 100.0
     assert m["internal_hardness_factor"] == 1.0

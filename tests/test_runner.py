@@ -64,7 +64,7 @@ def test_run_directory_layout(reference):
     assert status["format"] == "turnover-run"
     assert status["state"] == "finished"
     assert status["time"] == pytest.approx(10.0)
-    assert status["step"] == 20000
+    assert status["step"] == round(20.0 / cfg.dt)  # t = -10 to 10
     assert status["start_time"] == -10.0
     assert status["final_time"] == 10.0
     assert status["seed"] == 4
@@ -72,17 +72,18 @@ def test_run_directory_layout(reference):
     assert status["frames"] == 11
     assert status["turnover_version"] == turnover.__version__
     sim = turnover.Simulation.load_checkpoint(reference / "checkpoint.ckpt")
-    assert sim.step == 20000
+    assert sim.step == status["step"]
     assert sim.seed == 4
 
 
 def test_observations_and_frames_lie_on_the_grid(reference):
     """t = k every from the fill at t = -10 (t < 0 included), frames every 2."""
     ds = read_observables(reference / "observables.nc")
+    per_unit = round(1.0 / Config.from_toml(reference / "config.toml").dt)
     np.testing.assert_allclose(ds.time, np.arange(-10.0, 10.1, 1.0), atol=1e-9)
-    np.testing.assert_array_equal(ds.step, np.arange(0, 20001, 1000))
+    np.testing.assert_array_equal(ds.step, np.arange(0, 20 * per_unit + 1, per_unit))
     np.testing.assert_array_equal(
-        frame_steps(reference / "trajectory.gsd"), np.arange(0, 20001, 2000)
+        frame_steps(reference / "trajectory.gsd"), np.arange(0, 20 * per_unit + 1, 2 * per_unit)
     )
     assert ds.attrs["seed"] == 4
     assert Config.from_toml_text(ds.attrs["config"]) == Config.from_toml(reference / "config.toml")

@@ -165,7 +165,7 @@ def test_run_in_small_chunks_equals_one_run():
     while t < -16.0:
         t = round(t + 0.37, 10)
         pieces.run(until=min(t, -16.0))
-    assert whole.step == pieces.step == 4000
+    assert whole.step == pieces.step == round(4.0 / cfg.dt)  # t = -20 to -16
     assert_states_identical(whole.state(), pieces.state())
 
 
@@ -173,9 +173,10 @@ def test_run_defaults_to_final_time_and_never_goes_back():
     sim = Simulation(box(run={"equilibration_time": 1.0, "final_time": 0.5}))
     sim.run()
     assert sim.time == pytest.approx(0.5, abs=1e-9)
-    assert sim.step == 1500
+    steps = round(1.5 / sim.config.dt)  # t = -1 to 0.5
+    assert sim.step == steps
     sim.run(until=0.0)  # already past: nothing happens
-    assert sim.step == 1500
+    assert sim.step == steps
 
 
 def test_progress_bar_runs(capsys):
@@ -301,7 +302,7 @@ def test_forces_do_not_step():
     forces = sim.forces()
     assert len(forces) == len(before)
     assert forces.node_forces.shape == (len(before), 2, 2)
-    assert sim.step == 1000
+    assert sim.step == round(1.0 / sim.config.dt)  # t = -20 to -19
     assert_states_identical(sim.state(), before)
 
 

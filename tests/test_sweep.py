@@ -245,7 +245,8 @@ def test_a_new_study_needs_an_empty_directory(local_cluster, tiny_toml, tmp_path
     ("old", "new", "message"),
     [
         ("seed = 11", "seed = 12", "study.seed = 11, not 12"),
-        ("final_time = 3.0", "final_time = 4.0", "differs in run.final_time"),
+        ("final_time = 3.0", "final_time = 2.0", "runs to t = 3; a study resumed with run."),
+        ("size = [6.0, 6.0]", "size = [7.0, 7.0]", "differs in geometry.size"),
         ("pairs = [[20, 0], [0, 0]]", "pairs = [[20, 0]]", "state point H=0,L=0, which this"),
         (
             "[geometry]",

@@ -12,7 +12,9 @@ use crate::error::ConfigError;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
-    /// Time step dt of the explicit Euler integrator \[INPARTS default of `evolve!`\].
+    /// Time step dt of the explicit Euler integrator: 2e-3, the largest step with no measurable
+    /// effect on homeostasis and competition (docs/performance.md, decision 0012); the spec's
+    /// and InPartS' 1e-3 \[INPARTS default of `evolve!`\] is what the paper's study files set.
     pub dt: f64,
     /// Worker threads for the force and move loops; 0 = all cores. Never changes results.
     pub threads: usize,
@@ -29,7 +31,7 @@ pub struct Config {
 impl Default for Config {
     fn default() -> Self {
         Config {
-            dt: 1e-3,
+            dt: 2e-3,
             threads: 1,
             geometry: Geometry::default(),
             clones: Vec::new(),
