@@ -33,6 +33,7 @@ def measure(geometry: str, threads: int, warmup: float, span: float) -> dict[str
         geometry=GEOMETRIES[geometry],
         clones=[{"name": "A", "degradation_factor": 0.0}],
         threads=threads,
+        dt=1e-3,  # the paper's studies' step, as the recorded results (the default is 2e-3)
         init={"density": 0.3},
         run={"equilibration_time": 0.0, "seed": 1},
     )

@@ -38,6 +38,7 @@ GEOMETRIES = {
 
 def crowded(geometry: str, warmup: float) -> turnover.Simulation:
     cfg = turnover.Config(
+        dt=1e-3,  # the paper's studies' step, as the recorded results
         geometry=GEOMETRIES[geometry],
         clones=[
             {"name": "H", "degradation_factor": 20.0},

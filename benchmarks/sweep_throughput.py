@@ -98,6 +98,7 @@ def memory() -> None:
 
     base = resident_mb()
     cfg = turnover.Config(
+        dt=1e-3,  # the paper's studies' step, as the recorded results
         geometry={"kind": "periodic-2d", "size": [50.0, 50.0]},
         clones=[
             {"name": "H", "degradation_factor": 20.0},

@@ -74,6 +74,7 @@ fn config(size: [f64; 2], threads: usize) -> Config {
         geometry: Geometry { kind: GeometryKind::Periodic2d, length: None, size: Some(size), radius: None },
         clones: vec![CloneSpec { name: "A".into(), degradation_factor: 0.0 }],
         threads,
+        dt: 1e-3, // LAMMPS' timestep in ../shared/bench/lammps
         ..Config::default()
     };
     cfg.model.lifecycle = false;

@@ -16,7 +16,8 @@ pub fn config(kind: GeometryKind, size: f64, clones: &[f64]) -> Config {
     };
     let clones =
         clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
-    Config { geometry, clones, ..Config::default() }
+    // the tests count steps at the spec's dt = 1e-3 (the default is 2e-3, decision 0012)
+    Config { geometry, clones, dt: 1e-3, ..Config::default() }
 }
 
 pub fn cell(id: u64, center: Vec2, angle: f64, separation: f64, g: f64) -> Cell {
