@@ -372,3 +372,15 @@ def test_figures_of_a_study_with_a_sweep_axis_need_a_selection(tmp_path):
     assert "the state points with model.growth_rate = 0.2" in chosen.output
     pairs = pd.read_csv(tmp_path / "f" / "pairs-periodic-2d.csv")
     assert list(pairs["point"]) == ["H=20,L=0,model.growth_rate=0.2"]
+
+
+def test_the_selection_hint_names_axis_values_as_the_coordinates_hold_them():
+    from turnover.figures.make import _sweep_axes
+
+    index = {
+        "points": [
+            {"axes": {"geometry.size": [16.0, 16.0], "dt": 0.002}},
+            {"axes": {"geometry.size": [20.0, 20.0], "dt": 0.002}},
+        ]
+    }
+    assert _sweep_axes(index) == {"geometry.size": ["16x16", "20x20"], "dt": ["0.002"]}

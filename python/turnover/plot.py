@@ -122,7 +122,13 @@ def snapshot(
 
 
 def draw_cells(
-    ax: Any, state: State, config: Config, *, color_by: str = "clone", zoom_wall: bool = False
+    ax: Any,
+    state: State,
+    config: Config,
+    *,
+    color_by: str = "clone",
+    zoom_wall: bool = False,
+    ticks: bool = True,
 ) -> tuple[Any, str] | None:
     """Draw every cell of `state` into `ax` as its two disks of radius R at the nodes, alive
     cells on top of dead ones, and set the limits to the domain.
@@ -133,8 +139,9 @@ def draw_cells(
     -1 tangential; paper Fig. 5a), elsewhere the backbone angle mod pi; dead cells grey.
     Periodic box: positions wrapped into [0, Lx) x [0, Ly), disks cut by an edge drawn on
     both sides, the box outlined. Disk: the wall circle of radius R_c (``zoom_wall``: an
-    inset at (R_c, 0)). 1D ring: stacked rows of 100. Returns (mappable, label) for a colour
-    bar (orientation) or None (clone: the colours are `clone_color`).
+    inset at (R_c, 0)). 1D ring: stacked rows of 100. ``ticks=False`` for a figure panel or a
+    movie frame. Returns (mappable, label) for a colour bar (orientation) or None (clone: the
+    colours are `clone_color`).
     """
     radius = float(config.model["node_radius"])
     geometry = config.geometry
@@ -190,6 +197,9 @@ def draw_cells(
         ax.set_ylim(-(rows - 1) * row_gap - 2 * radius, 2 * radius)
         ax.set_yticks([-r * row_gap for r in range(rows)])
         ax.set_yticklabels([f"{r * row_length:g}" for r in range(rows)])
+    if not ticks:
+        ax.set_xticks([])
+        ax.set_yticks([])
     return colorbar
 
 

@@ -35,7 +35,7 @@ from turnover.analysis.tables import homeostasis_table, pair_table
 from turnover.config import Config
 from turnover.figures import paper
 from turnover.figures.movie import movie
-from turnover.io.study_dir import load_study, read_index
+from turnover.io.study_dir import axis_value, load_study, read_index
 from turnover.io.trajectory import frame_count, read_frame
 from turnover.study import StudyError
 
@@ -124,13 +124,14 @@ def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study
 
 
 def _sweep_axes(index: dict[str, Any]) -> dict[str, list[str]]:
-    """The sweep axes of a study and their values (as text), from its index."""
+    """The sweep axes of a study and their values, as text the way `load_study`'s
+    coordinates hold them (a box size as 16x16), from its index."""
     axes: dict[str, list[str]] = {}
     for point in index["points"]:
         for key, value in point["axes"].items():
             values = axes.setdefault(key, [])
-            if str(value) not in values:
-                values.append(str(value))
+            if str(axis_value(value)) not in values:
+                values.append(str(axis_value(value)))
     return axes
 
 

@@ -55,9 +55,7 @@ def movie(
             for i in range(0, n, step):
                 state = read_frame(trajectory, i)
                 ax.clear()
-                draw_cells(ax, state, config, color_by=color_by)
-                ax.set_xticks([])
-                ax.set_yticks([])
+                draw_cells(ax, state, config, color_by=color_by, ticks=False)
                 alive = int(state.alive.sum())
                 ax.set_title(f"t = {state.time:.0f}, {alive} alive cells", fontsize=9)
                 writer.grab_frame()

@@ -12,7 +12,6 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import xarray as xr
@@ -113,13 +112,6 @@ def model_functions_figure(
     return save_figure(fig, path, dpi, pdf=True)
 
 
-def _draw_state(ax: Any, state: State, config: Config, color_by: str = "clone") -> None:
-    """Cells into a panel of a multi-panel figure: `draw_cells` without ticks or legend."""
-    draw_cells(ax, state, config, color_by=color_by)
-    ax.set_xticks([])
-    ax.set_yticks([])
-
-
 def snapshot_fitness_figure(
     path: str | os.PathLike[str],
     snapshot: tuple[State, Config, str] | None,
@@ -136,7 +128,7 @@ def snapshot_fitness_figure(
     k = 0
     if snapshot is not None:
         state, cfg, title = snapshot
-        _draw_state(axes[0], state, cfg)
+        draw_cells(axes[0], state, cfg, ticks=False)
         axes[0].set_title(f"(a) {title}", fontsize=9)
         k = 1
     for geometry, ds in series.items():
@@ -350,11 +342,11 @@ def disk_structure_figure(
     axes = fig.subplots(1, 5, width_ratios=[1.2, 0.8, 1, 1, 1])
     if snapshot is not None:
         state, cfg, title = snapshot
-        _draw_state(axes[0], state, cfg, "orientation")
+        draw_cells(axes[0], state, cfg, color_by="orientation", ticks=False)
         wall = float(cfg.geometry["radius"])
         half = max(0.12 * wall, 2.0)
         zoom = axes[1]
-        _draw_state(zoom, state, cfg, "orientation")
+        draw_cells(zoom, state, cfg, color_by="orientation", ticks=False)
         zoom.set_xlim(wall - 2.2 * half, wall + 0.3 * half)
         zoom.set_ylim(-1.25 * half, 1.25 * half)
         axes[0].indicate_inset_zoom(zoom, edgecolor="0.3")

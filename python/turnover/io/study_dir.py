@@ -309,7 +309,7 @@ def load_study(
         {"long_name": "length (1D) or area (2D) A of the domain"},
     )
     for path in points[0]["axes"]:
-        coords[path] = ("point", np.array([_axis_value(p["axes"][path]) for p in points]))
+        coords[path] = ("point", np.array([axis_value(p["axes"][path]) for p in points]))
     study_file = out / STUDY_FILE
     attrs = {
         "study": index["name"],
@@ -386,13 +386,13 @@ def _read_block(
     return block
 
 
-def _axis_value(value: Any) -> Any:
+def axis_value(value: Any) -> Any:
     """A sweep axis value as a coordinate: a number, bool or string; a list (e.g. a box
     size) as its label text, 16x16."""
     if isinstance(value, str) and value in ("inf", "-inf", "nan"):
         return float(value)
     if isinstance(value, list):
-        return label_value([_axis_value(v) for v in value])
+        return label_value([axis_value(v) for v in value])
     return value
 
 
