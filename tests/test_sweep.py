@@ -420,28 +420,31 @@ def test_load_study_aligns_state_points_of_different_lengths(tmp_path):
 
 
 def test_load_study_of_runs_from_versions_with_other_observables(local_cluster, tmp_path):
-    """A study grown over versions: runs without a (newer) observable stack with NaN there."""
+    """A study grown over versions: runs without a (newer) observable stack with NaN there,
+    also when the first state point is the older one (the coordinates come from all)."""
     out = tmp_path / "study"
     shutil.copytree(local_cluster, out)
-    older = [out / "runs/H=0,L=0/r0000/observables.nc", out / "runs/H=0,L=0/r0001/observables.nc"]
+    older = [out / f"runs/H=20,L=0/r000{r}/observables.nc" for r in (0, 1)]
     for path in older:
-        ds = read_observables(path).drop_vars(["contacts", "interface_per_cell"])
+        ds = read_observables(path).drop_vars(["contacts", "interface_per_cell", "clone_other"])
         path.unlink()
         ds.to_netcdf(path, engine="h5netcdf")
     ds = turnover.load_study(out)
-    old, new = ds.sel(point="H=0,L=0"), ds.sel(point="H=20,L=0")
+    assert ds.point.values.tolist()[0] == "H=20,L=0"
+    old, new = ds.sel(point="H=20,L=0"), ds.sel(point="H=0,L=0")
     assert np.isnan(old.interface_per_cell.values).all()
     assert np.isnan(old.contacts.values).all()
     assert not np.isnan(new.interface_per_cell.values).any()
     assert ds.contacts.dtype == np.float64
     assert "turnover version" in ds.contacts.attrs["missing"]
+    assert ds.clone_other.values.tolist() == ["H", "L"]
     assert identical(
         new.count_total.values,
-        turnover.load_study(local_cluster).count_total.sel(point="H=20,L=0").values,
+        turnover.load_study(local_cluster).count_total.sel(point="H=0,L=0").values,
     )
     # within one state point, a run without an integer variable the others have is refused
-    mixed = read_observables(out / "runs/H=20,L=0/r0000/observables.nc").drop_vars("count_total")
-    target = out / "runs/H=20,L=0/r0001/observables.nc"
+    mixed = read_observables(out / "runs/H=0,L=0/r0000/observables.nc").drop_vars("count_total")
+    target = out / "runs/H=0,L=0/r0001/observables.nc"
     target.unlink()
     mixed.to_netcdf(target, engine="h5netcdf")
     with pytest.raises(StudyError, match="has no count_total, which other runs"):

@@ -219,12 +219,15 @@ def load_study(
             templates.append(ds.drop_vars("degradation_factor", errors="ignore").load())
     reference = next(t for t in templates if t is not None)
     # a study grown over turnover versions: a variable that some runs lack (a newer
-    # observable) is NaN there
+    # observable, with its coordinates) is NaN there
     variables: dict[str, xr.DataArray] = {}
+    coordinates: dict[str, xr.DataArray] = {}
     for t in templates:
         if t is not None:
             for name, var in t.data_vars.items():
                 variables.setdefault(name, var)
+            for name, coord in t.coords.items():
+                coordinates.setdefault(name, coord)
     partial = {n for n in variables if any(t is not None and n not in t for t in templates)}
     _check_stackable(out, points, templates, variables)
     times = reference["time"].values
@@ -266,7 +269,7 @@ def load_study(
         data_vars[name] = xr.Variable(("point", "realisation", *var.dims), stacked, attrs)
 
     coords: dict[str, Any] = {"time": ("time", times, reference["time"].attrs)}
-    for name, coord in reference.coords.items():
+    for name, coord in coordinates.items():
         if name == "time":
             continue
         values = [
