@@ -15,7 +15,7 @@ use std::collections::HashMap;
 use std::time::Instant;
 
 use turnover_core::domain::{Domain, Vec2};
-use turnover_core::forces::{self, ContactContext, ContactFactors};
+use turnover_core::forces::{self, ContactContext, ContactFactors, KernelPath};
 use turnover_core::integrate::{self, Mobility, StepInput};
 use turnover_core::lifecycle::node_weight;
 use turnover_core::neighbors::NeighborList;
@@ -181,7 +181,8 @@ fn phases(size: [f64; 2], cells: &[Cell]) {
         let n = c.len();
         let reps = 2000;
         let (mut axis, mut nodes) = (vec![[0.0; 2]; n], vec![[0.0; 2]; 2 * n]);
-        let mut factors = ContactFactors { weight: vec![0.0; n], scale: vec![0.0; n], product: vec![0.0; n] };
+        let mut factors = ContactFactors::default();
+        factors.resize(n);
         let mut backbone = vec![0.0; n];
         let time = |name: &str, f: &mut dyn FnMut()| {
             let start = Instant::now();
@@ -201,7 +202,8 @@ fn phases(size: [f64; 2], cells: &[Cell]) {
                 nodes[2 * i + 1] = [x[0] - h * e[0], x[1] - h * e[1]];
                 factors.weight[i] = node_weight(c.growth_progress[i], m.node_weight_at_birth);
                 factors.scale[i] = 1.0;
-                factors.product[i] = factors.weight[i];
+                factors.node_product[2 * i] = factors.weight[i];
+                factors.node_product[2 * i + 1] = factors.weight[i];
                 backbone[i] = forces::backbone_force(m.hertz_stiffness, 1.0, c.separation[i], true);
             }
             std::hint::black_box(&nodes);
@@ -221,7 +223,15 @@ fn phases(size: [f64; 2], cells: &[Cell]) {
         println!("  {:<44} {:8.1} us per build", "neighbour-list build", start.elapsed().as_secs_f64() / 50.0 * 1e6);
         let pairs: usize = (0..2 * n).map(|a| list.of(a).len()).sum();
         let ids: Vec<u64> = (0..n as u64).collect();
-        let ctx = ContactContext { params: m, domain: &domain, factors: &factors, ids: &ids, seed: 1, step: 0 };
+        let path = std::env::var("KERNEL_PATH").map_or(KernelPath::detect(), |p| {
+            if p == "portable" {
+                KernelPath::Portable
+            } else {
+                KernelPath::Avx2
+            }
+        });
+        println!("  kernel path {path:?}");
+        let ctx = ContactContext { params: m, domain: &domain, factors: &factors, ids: &ids, seed: 1, step: 0, path };
         let mut force = vec![[0.0; 2]; 2 * n];
         time("contact kernel", &mut || {
             forces::node_forces(&ctx, &nodes, &list, &mut force);

@@ -69,7 +69,7 @@ impl Domain {
 /// Minimum image along one periodic axis. Separations of nodes are almost always within one
 /// period, so two comparisons replace a division and a rounding (a libm call on baseline x86-64).
 #[inline]
-fn min_image_1(d: f64, period: f64) -> f64 {
+pub(crate) fn min_image_1(d: f64, period: f64) -> f64 {
     let half = 0.5 * period;
     let x = if d > half {
         d - period

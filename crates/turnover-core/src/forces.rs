@@ -1,9 +1,16 @@
-//! Forces (spec section 3): Hertz contact between nodes of different cells scaled by the pair
-//! weight W_ij, the wall of the disk, and the non-linear backbone spring.
+//! Forces (docs/model.md, Forces): Hertz contact between nodes of different cells scaled by the
+//! pair weight W_ij, the wall of the disk, and the non-linear backbone spring.
+//!
+//! The contact law is written once (`pair_magnitude`, `wall_magnitude`). Two evaluations of the
+//! per-node kernel use it: a portable one, and on x86-64 CPUs with AVX2 a vectorised one (module
+//! `avx2`) that evaluates four listed pairs per instruction with the same IEEE operations in the
+//! same order, so both give the same bits (decision 0013). Each node's force is the sum of its
+//! pair forces in ascending neighbour order; a listed pair out of contact adds exactly zero, so
+//! the sum does not depend on when the list was built (decision 0004) nor on the thread count.
 
 use rayon::prelude::*;
 
-use crate::domain::{Domain, Vec2};
+use crate::domain::{min_image_1, Domain, Vec2};
 use crate::neighbors::NeighborList;
 use crate::params::{DeadContactRule, ModelParams};
 use crate::rng::{self, Purpose};
@@ -16,25 +23,30 @@ const CHUNK: usize = 512;
 pub struct ContactFactors {
     pub weight: Vec<f64>,
     pub scale: Vec<f64>,
-    /// w_i S_i: W_ij = product_i product_j under the product rule, and the wall's factor.
-    pub product: Vec<f64>,
+    /// w_i S_i per node (two entries per cell): W_ab = node_product[a] node_product[b] under the
+    /// product rule, and the factor of a node's wall force.
+    pub node_product: Vec<f64>,
 }
 
 impl ContactFactors {
-    /// W_ij = w_i w_j S_i S_j (spec 3.1), or w_i w_j min(S_i, S_j) under the "min" rule.
-    #[inline]
-    pub fn pair_weight(&self, i: usize, j: usize, rule: DeadContactRule) -> f64 {
-        let s = match rule {
-            DeadContactRule::Product => self.scale[i] * self.scale[j],
-            DeadContactRule::Min => self.scale[i].min(self.scale[j]),
-        };
-        self.weight[i] * self.weight[j] * s
+    /// Resize to n cells.
+    pub fn resize(&mut self, n: usize) {
+        self.weight.resize(n, 0.0);
+        self.scale.resize(n, 0.0);
+        self.node_product.resize(2 * n, 0.0);
     }
 
-    /// w_i S_i: the factor of a cell's wall force.
+    /// W_ab of nodes a and b = w_i w_j S_i S_j (docs/model.md, Contact), or w_i w_j
+    /// min(S_i, S_j) under the "min" rule.
     #[inline]
-    pub fn wall_weight(&self, i: usize) -> f64 {
-        self.product[i]
+    pub fn pair_weight(&self, a: usize, b: usize, rule: DeadContactRule) -> f64 {
+        match rule {
+            DeadContactRule::Product => self.node_product[a] * self.node_product[b],
+            DeadContactRule::Min => {
+                let (i, j) = (a / 2, b / 2);
+                self.weight[i] * self.weight[j] * self.scale[i].min(self.scale[j])
+            }
+        }
     }
 }
 
@@ -44,8 +56,30 @@ pub fn hertz(k: f64, w: f64, delta: f64) -> f64 {
     k * w * delta * delta.sqrt()
 }
 
-/// Backbone force f_s = K_int sgn(D) |D|^{3/2}, D = b_eq - b (spec 3.3); positive pushes the
-/// nodes apart. Without `extension` a stretched backbone exerts no force.
+/// The contact law of one pair at squared distance r2 > 0: the force on a from b is m d, with
+/// m = K W delta^{3/2} / r, delta = max(2R - r, 0), r = |d|; exactly 0 out of contact. The
+/// vectorised kernel repeats these operations in this order (`avx2::pairs`).
+#[inline(always)]
+pub fn pair_magnitude(k: f64, w: f64, contact: f64, r2: f64) -> f64 {
+    let r = r2.sqrt();
+    let delta = (contact - r).max(0.0);
+    k * w * delta * delta.sqrt() / r
+}
+
+/// |F| of the wall of the disk on a node at distance rho from the centre: K_wall w S
+/// delta^{3/2}, delta = rho + R - R_c, directed to the centre; 0 inside.
+#[inline(always)]
+pub fn wall_magnitude(k_wall: f64, w: f64, node_radius: f64, radius: f64, rho: f64) -> f64 {
+    let delta = rho + node_radius - radius;
+    if delta > 0.0 {
+        hertz(k_wall, w, delta)
+    } else {
+        0.0
+    }
+}
+
+/// Backbone force f_s = K_int sgn(D) |D|^{3/2}, D = b_eq - b (docs/model.md, Backbone); positive
+/// pushes the nodes apart. Without `extension` a stretched backbone exerts no force.
 #[inline]
 pub fn backbone_force(k_int: f64, rest_length: f64, separation: f64, extension: bool) -> f64 {
     let d = rest_length - separation;
@@ -58,8 +92,9 @@ pub fn backbone_force(k_int: f64, rest_length: f64, separation: f64, extension: 
     }
 }
 
-/// Unit vector for two coincident nodes of different cells (spec 3.1: a random direction):
-/// keyed by the two node labels so that the pair gets one direction, with opposite signs.
+/// Unit vector for two coincident nodes of different cells (docs/model.md, Contact: a random
+/// direction): keyed by the two node labels so that the pair gets one direction, with opposite
+/// signs.
 fn coincident_direction(seed: u64, step: u64, a: u64, b: u64, one_d: bool) -> Vec2 {
     let (lo, hi, sign) = if a < b { (a, b, 1.0) } else { (b, a, -1.0) };
     let u = rng::uniform(seed, step, Purpose::ContactDirection, lo.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ hi);
@@ -68,6 +103,34 @@ fn coincident_direction(seed: u64, step: u64, a: u64, b: u64, one_d: bool) -> Ve
     } else {
         let phi = std::f64::consts::TAU * u;
         [sign * phi.cos(), sign * phi.sin()]
+    }
+}
+
+/// Which evaluation of the kernel runs; both give the same bits.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum KernelPath {
+    /// Scalar code for any CPU.
+    Portable,
+    /// Four pairs per instruction (x86-64 with AVX2).
+    Avx2,
+}
+
+impl KernelPath {
+    /// The fastest path this CPU supports.
+    pub fn detect() -> KernelPath {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") {
+            return KernelPath::Avx2;
+        }
+        KernelPath::Portable
+    }
+
+    /// Whether this CPU can run the path.
+    pub fn is_supported(self) -> bool {
+        match self {
+            KernelPath::Portable => true,
+            KernelPath::Avx2 => Self::detect() == KernelPath::Avx2,
+        }
     }
 }
 
@@ -80,59 +143,291 @@ pub struct ContactContext<'a> {
     pub ids: &'a [u64],
     pub seed: u64,
     pub step: u64,
+    pub path: KernelPath,
+}
+
+/// The geometry as the kernel sees it: periods per axis (0 = open) and the wall.
+#[derive(Clone, Copy)]
+struct Space {
+    period: Vec2,
+    /// Disk radius; the wall acts only if `WALL`.
+    radius: f64,
+}
+
+impl Space {
+    fn of(domain: &Domain) -> Space {
+        let radius = if let Domain::Disk { radius } = *domain { radius } else { 0.0 };
+        Space { period: domain.periods(), radius }
+    }
+
+    /// Minimum image with the axes' periodicity fixed at compile time.
+    #[inline(always)]
+    fn image<const PX: bool, const PY: bool>(&self, d: Vec2) -> Vec2 {
+        [
+            if PX { min_image_1(d[0], self.period[0]) } else { d[0] },
+            if PY { min_image_1(d[1], self.period[1]) } else { d[1] },
+        ]
+    }
+}
+
+/// Constants of the force law.
+#[derive(Clone, Copy)]
+struct Law {
+    k: f64,
+    contact: f64,
+    k_wall: f64,
+    node_radius: f64,
 }
 
 /// External force (contacts + wall) on every node into `out` (len = nodes.len()).
-///
-/// The contact test is branch-free (a non-contact adds exactly +-0): with about ten listed
-/// neighbours per node of which half touch, a branch would be mispredicted half of the time.
 pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborList, out: &mut [Vec2]) {
     let p = ctx.params;
-    let contact = 2.0 * p.node_radius;
-    let k = p.hertz_stiffness;
-    let k_wall = p.wall_k();
-    let one_d = ctx.domain.is_1d();
-    let product = p.dead_contact_rule == DeadContactRule::Product;
-    let a = &ctx.factors.product;
+    let law = Law { k: p.hertz_stiffness, contact: 2.0 * p.node_radius, k_wall: p.wall_k(), node_radius: p.node_radius };
+    let space = Space::of(ctx.domain);
+    // the vector kernel applies one periodic correction per axis, which is the minimum image
+    // only while |d| < 3L/2: nodes lie within a backbone of the box, so L >= 4 suffices
+    let vector = ctx.path == KernelPath::Avx2
+        && ctx.path.is_supported()
+        && p.dead_contact_rule == DeadContactRule::Product
+        && space.period.iter().all(|&l| l == 0.0 || l >= 4.0);
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, forces)| {
-        for (offset, f_out) in forces.iter_mut().enumerate() {
-            let node = chunk * CHUNK + offset;
-            let i = node / 2;
-            let x = nodes[node];
-            let mut f = [0.0, 0.0];
-            for &other in neighbors.of(node) {
-                let other = other as usize;
-                let y = nodes[other];
-                let d = ctx.domain.min_image([x[0] - y[0], x[1] - y[1]]);
-                let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
-                let w = if product {
-                    a[i] * a[other / 2]
-                } else {
-                    ctx.factors.pair_weight(i, other / 2, p.dead_contact_rule)
-                };
-                if r == 0.0 {
-                    let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
-                    let u = coincident_direction(ctx.seed, ctx.step, label(node), label(other), one_d);
-                    let m = hertz(k, w, contact);
-                    f[0] += m * u[0];
-                    f[1] += m * u[1];
-                    continue;
-                }
-                let delta = (contact - r).max(0.0);
-                let m = k * w * delta * delta.sqrt() / r;
-                f[0] += m * d[0];
-                f[1] += m * d[1];
-            }
-            if let Domain::Disk { radius } = *ctx.domain {
-                let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
-                let delta = rho + p.node_radius - radius;
-                if delta > 0.0 {
-                    let m = hertz(k_wall, a[i], delta) / rho;
-                    f[0] -= m * x[0];
-                    f[1] -= m * x[1];
-                }
-            }
-            *f_out = f;
+        let first = chunk * CHUNK;
+        match *ctx.domain {
+            Domain::Periodic1D { .. } => run::<true, false, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
+            Domain::Periodic2D { .. } => run::<true, true, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
+            Domain::Disk { .. } => run::<false, false, true>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
         }
     });
+}
+
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn run<const PX: bool, const PY: bool, const WALL: bool>(
+    ctx: &ContactContext,
+    law: &Law,
+    space: &Space,
+    nodes: &[Vec2],
+    neighbors: &NeighborList,
+    first: usize,
+    out: &mut [Vec2],
+    vector: bool,
+) {
+    #[cfg(target_arch = "x86_64")]
+    if vector {
+        // SAFETY: `vector` implies that this CPU has AVX2 (checked in `node_forces`).
+        unsafe { avx2::chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out) };
+        return;
+    }
+    let _ = vector;
+    for (offset, f) in out.iter_mut().enumerate() {
+        let a = first + offset;
+        let mut acc = [0.0, 0.0];
+        for &b in neighbors.of(a) {
+            pair_into::<PX, PY>(ctx, law, space, nodes, a, b as usize, &mut acc);
+        }
+        *f = finish::<WALL>(ctx, law, space, nodes[a], a, acc);
+    }
+}
+
+/// Add the force on node a from node b to `acc` (the scalar evaluation of one listed pair).
+#[inline(always)]
+fn pair_into<const PX: bool, const PY: bool>(
+    ctx: &ContactContext,
+    law: &Law,
+    space: &Space,
+    nodes: &[Vec2],
+    a: usize,
+    b: usize,
+    acc: &mut Vec2,
+) {
+    let (x, y) = (nodes[a], nodes[b]);
+    let d = space.image::<PX, PY>([x[0] - y[0], x[1] - y[1]]);
+    let r2 = d[0] * d[0] + d[1] * d[1];
+    let w = ctx.factors.pair_weight(a, b, ctx.params.dead_contact_rule);
+    if r2 == 0.0 {
+        let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
+        let u = coincident_direction(ctx.seed, ctx.step, label(a), label(b), ctx.domain.is_1d());
+        let m = hertz(law.k, w, law.contact);
+        acc[0] += m * u[0];
+        acc[1] += m * u[1];
+        return;
+    }
+    let m = pair_magnitude(law.k, w, law.contact, r2);
+    acc[0] += m * d[0];
+    acc[1] += m * d[1];
+}
+
+/// The contact sum of node a plus its wall force.
+#[inline(always)]
+fn finish<const WALL: bool>(ctx: &ContactContext, law: &Law, space: &Space, x: Vec2, a: usize, mut f: Vec2) -> Vec2 {
+    if WALL {
+        let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
+        let magnitude = wall_magnitude(law.k_wall, ctx.factors.node_product[a], law.node_radius, space.radius, rho);
+        if magnitude != 0.0 {
+            let m = magnitude / rho;
+            f[0] -= m * x[0];
+            f[1] -= m * x[1];
+        }
+    }
+    f
+}
+
+/// One contacting pair, as `for_each_contact` reports it.
+pub struct Contact {
+    pub a: usize,
+    pub b: usize,
+    /// x_a - x_b, minimum image.
+    pub d: Vec2,
+    pub r2: f64,
+    /// m of `pair_magnitude` (force on a = m d); 0 for coincident nodes, whose direction is
+    /// random and whose virial r F is 0.
+    pub magnitude: f64,
+}
+
+/// Every listed pair in contact (r < 2R), each once (a < b), in ascending order: the same law
+/// as the step, for the observables (virial, contacts).
+pub fn for_each_contact(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborList, mut visit: impl FnMut(Contact)) {
+    let p = ctx.params;
+    let contact = 2.0 * p.node_radius;
+    for a in 0..nodes.len() {
+        for &b in neighbors.of(a) {
+            let b = b as usize;
+            if b < a {
+                continue;
+            }
+            let (x, y) = (nodes[a], nodes[b]);
+            let d = ctx.domain.min_image([x[0] - y[0], x[1] - y[1]]);
+            let r2 = d[0] * d[0] + d[1] * d[1];
+            if r2 >= contact * contact {
+                continue;
+            }
+            let magnitude = if r2 == 0.0 {
+                0.0
+            } else {
+                pair_magnitude(p.hertz_stiffness, ctx.factors.pair_weight(a, b, p.dead_contact_rule), contact, r2)
+            };
+            visit(Contact { a, b, d, r2, magnitude });
+        }
+    }
+}
+
+/// |F_wall| on node a at x and its distance rho from the centre (F_wall = -|F| x / rho); 0
+/// outside a disk.
+pub fn wall_force(ctx: &ContactContext, x: Vec2, a: usize) -> (f64, f64) {
+    let Domain::Disk { radius } = *ctx.domain else { return (0.0, 0.0) };
+    let p = ctx.params;
+    let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
+    (wall_magnitude(p.wall_k(), ctx.factors.node_product[a], p.node_radius, radius, rho), rho)
+}
+
+#[cfg(target_arch = "x86_64")]
+mod avx2 {
+    //! The kernel with four listed pairs per AVX2 instruction: the same IEEE operations as
+    //! `pair_magnitude` (no fused multiply-add), and the four pair forces added to the node's
+    //! sum one by one in list order, so the result has the bits of the portable kernel.
+
+    use std::arch::x86_64::*;
+
+    use super::{finish, pair_into, ContactContext, Law, NeighborList, Space, Vec2};
+
+    /// Forces of nodes first.. first + out.len().
+    ///
+    /// # Safety
+    /// The CPU must support AVX2. The list's indices must be below nodes.len() (the list was
+    /// built from these nodes, `NeighborList::ensure`).
+    #[target_feature(enable = "avx2")]
+    pub(super) unsafe fn chunk<const PX: bool, const PY: bool, const WALL: bool>(
+        ctx: &ContactContext,
+        law: &Law,
+        space: &Space,
+        nodes: &[Vec2],
+        neighbors: &NeighborList,
+        first: usize,
+        out: &mut [Vec2],
+    ) {
+        let weight = &ctx.factors.node_product;
+        assert_eq!(weight.len(), nodes.len());
+        let base = nodes.as_ptr() as *const f64;
+        let k = _mm256_set1_pd(law.k);
+        let contact = _mm256_set1_pd(law.contact);
+        let zero = _mm256_setzero_pd();
+        let (lx, hx) = (_mm256_set1_pd(space.period[0]), _mm256_set1_pd(0.5 * space.period[0]));
+        let (ly, hy) = (_mm256_set1_pd(space.period[1]), _mm256_set1_pd(0.5 * space.period[1]));
+        let image = |d: __m256d, l: __m256d, h: __m256d| {
+            // d - L where d > L/2, d + L where d < -L/2 (min_image_1 for |d| < 3L/2)
+            let above = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d, h), l);
+            let below = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(d, _mm256_sub_pd(zero, h)), l);
+            _mm256_add_pd(_mm256_sub_pd(d, above), below)
+        };
+        for (offset, f_out) in out.iter_mut().enumerate() {
+            let a = first + offset;
+            let x = nodes[a];
+            let (xa, ya) = (_mm256_set1_pd(x[0]), _mm256_set1_pd(x[1]));
+            let wa = _mm256_set1_pd(weight[a]);
+            let list = neighbors.of(a);
+            let mut f = _mm_setzero_pd();
+            for q in list.chunks(4) {
+                // a partial quad repeats its first pair in the unused lanes, which are not added
+                let j = |l: usize| *q.get(l).unwrap_or(&q[0]) as usize;
+                let (j0, j1, j2, j3) = (j(0), j(1), j(2), j(3));
+                let p0 = _mm_loadu_pd(base.add(2 * j0));
+                let p1 = _mm_loadu_pd(base.add(2 * j1));
+                let p2 = _mm_loadu_pd(base.add(2 * j2));
+                let p3 = _mm_loadu_pd(base.add(2 * j3));
+                let lo = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(p0), p2); // x0 y0 x2 y2
+                let hi = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(p1), p3); // x1 y1 x3 y3
+                let mut dx = _mm256_sub_pd(xa, _mm256_unpacklo_pd(lo, hi)); // lanes: pairs 0 1 2 3
+                let mut dy = _mm256_sub_pd(ya, _mm256_unpackhi_pd(lo, hi));
+                if PX {
+                    dx = image(dx, lx, hx);
+                }
+                if PY {
+                    dy = image(dy, ly, hy);
+                }
+                let r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+                if _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(r2, zero)) != 0 {
+                    // coincident nodes (rare): their random direction is drawn by the scalar code
+                    let mut acc = [0.0; 2];
+                    _mm_storeu_pd(acc.as_mut_ptr(), f);
+                    for &b in q {
+                        pair_into::<PX, PY>(ctx, law, space, nodes, a, b as usize, &mut acc);
+                    }
+                    f = _mm_loadu_pd(acc.as_ptr());
+                    continue;
+                }
+                let wb = _mm256_set_pd(
+                    *weight.get_unchecked(j3),
+                    *weight.get_unchecked(j2),
+                    *weight.get_unchecked(j1),
+                    *weight.get_unchecked(j0),
+                );
+                // k * w * delta * sqrt(delta) / r with w = w_a w_b, in the order of `pair_magnitude`
+                let w = _mm256_mul_pd(wa, wb);
+                let r = _mm256_sqrt_pd(r2);
+                let delta = _mm256_max_pd(_mm256_sub_pd(contact, r), zero);
+                let m = _mm256_div_pd(
+                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(k, w), delta), _mm256_sqrt_pd(delta)),
+                    r,
+                );
+                let (fx, fy) = (_mm256_mul_pd(m, dx), _mm256_mul_pd(m, dy));
+                // (fx, fy) of each pair as one 128-bit value, added in list order
+                let even = _mm256_unpacklo_pd(fx, fy); // pairs 0 and 2
+                let odd = _mm256_unpackhi_pd(fx, fy); // pairs 1 and 3
+                f = _mm_add_pd(f, _mm256_castpd256_pd128(even));
+                if q.len() > 1 {
+                    f = _mm_add_pd(f, _mm256_castpd256_pd128(odd));
+                }
+                if q.len() > 2 {
+                    f = _mm_add_pd(f, _mm256_extractf128_pd::<1>(even));
+                }
+                if q.len() > 3 {
+                    f = _mm_add_pd(f, _mm256_extractf128_pd::<1>(odd));
+                }
+            }
+            let mut f_sum = [0.0; 2];
+            _mm_storeu_pd(f_sum.as_mut_ptr(), f);
+            let f = f_sum;
+            *f_out = finish::<WALL>(ctx, law, space, x, a, f);
+        }
+    }
 }

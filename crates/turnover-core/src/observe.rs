@@ -6,7 +6,7 @@
 //! combine them before dividing.
 
 use crate::domain::{Domain, Vec2};
-use crate::forces::ContactFactors;
+use crate::forces::{self, ContactContext};
 use crate::neighbors::NeighborList;
 use crate::params::Config;
 use crate::shape::{cell_area, cell_area_within};
@@ -60,13 +60,13 @@ pub struct Annuli {
 /// Everything `collect` reads; forces and the neighbour list must be those of this state.
 pub struct ObserveInput<'a> {
     pub config: &'a Config,
-    pub domain: &'a Domain,
+    /// The step's contact kernel context (domain, factors): the observables use its force law.
+    pub contact: ContactContext<'a>,
     pub time: f64,
     pub cells: &'a Cells,
     pub nodes: &'a [Vec2],
     pub axis: &'a [Vec2],
     pub neighbors: &'a NeighborList,
-    pub factors: &'a ContactFactors,
     pub backbone: &'a [f64],
 }
 
@@ -97,7 +97,7 @@ pub fn collect(inp: &ObserveInput) -> Observation {
         } else {
             o.dead[k] += 1;
             o.backbone_force_dead[k] += inp.backbone[i];
-            if inp.factors.scale[i] >= m.effective_removal_threshold {
+            if inp.contact.factors.scale[i] >= m.effective_removal_threshold {
                 o.interacting[k] += 1;
             }
         }
@@ -106,47 +106,25 @@ pub fn collect(inp: &ObserveInput) -> Observation {
     }
     // per-cell virial shares, for the annuli
     let mut share: Vec<f64> = (0..c.len()).map(|i| c.separation[i] * inp.backbone[i]).collect();
-    let contact = 2.0 * m.node_radius;
-    for a in 0..inp.nodes.len() {
-        for &b in inp.neighbors.of(a) {
-            let b = b as usize;
-            if b < a {
-                continue;
+    forces::for_each_contact(&inp.contact, inp.nodes, inp.neighbors, |p| {
+        let (i, j) = (p.a / 2, p.b / 2);
+        if c.alive[i] && c.alive[j] {
+            let (k, l) = (c.clone[i] as usize, c.clone[j] as usize);
+            o.contacts[k * n_clones + l] += 1;
+            if k != l {
+                o.contacts[l * n_clones + k] += 1;
             }
-            let (x, y) = (inp.nodes[a], inp.nodes[b]);
-            let d = inp.domain.min_image([x[0] - y[0], x[1] - y[1]]);
-            let r2 = d[0] * d[0] + d[1] * d[1];
-            if r2 >= contact * contact {
-                continue;
-            }
-            let (i, j) = (a / 2, b / 2);
-            if i != j && c.alive[i] && c.alive[j] {
-                let (k, l) = (c.clone[i] as usize, c.clone[j] as usize);
-                o.contacts[k * n_clones + l] += 1;
-                if k != l {
-                    o.contacts[l * n_clones + k] += 1;
-                }
-            }
-            if r2 == 0.0 {
-                continue; // coincident nodes have r = 0: no virial
-            }
-            let r = r2.sqrt();
-            let w = inp.factors.pair_weight(a / 2, b / 2, m.dead_contact_rule);
-            let delta = contact - r;
-            let mag_over_r = m.hertz_stiffness * w * delta * delta.sqrt() / r;
-            add_outer(&mut o.virial_contact, d, d, mag_over_r);
-            share[a / 2] += 0.5 * mag_over_r * r2;
-            share[b / 2] += 0.5 * mag_over_r * r2;
         }
-    }
-    if let Domain::Disk { radius } = *inp.domain {
-        for (a, x) in inp.nodes.iter().enumerate() {
-            let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
-            let delta = rho + m.node_radius - radius;
-            if delta > 0.0 {
-                let mag = m.wall_k() * inp.factors.wall_weight(a / 2) * delta * delta.sqrt();
-                o.wall_force += mag;
-                add_outer(&mut o.virial_wall, *x, *x, -mag / rho);
+        add_outer(&mut o.virial_contact, p.d, p.d, p.magnitude);
+        share[i] += 0.5 * p.magnitude * p.r2;
+        share[j] += 0.5 * p.magnitude * p.r2;
+    });
+    if let Domain::Disk { radius } = *inp.contact.domain {
+        for (a, &x) in inp.nodes.iter().enumerate() {
+            let (magnitude, rho) = forces::wall_force(&inp.contact, x, a);
+            if magnitude > 0.0 {
+                o.wall_force += magnitude;
+                add_outer(&mut o.virial_wall, x, x, -magnitude / rho);
             }
         }
         o.annuli = Some(annuli(inp, radius, &share));

@@ -7,7 +7,7 @@ use std::sync::Arc;
 
 use crate::domain::{Domain, Vec2};
 use crate::error::{ConfigError, SimulationError};
-use crate::forces::{self, ContactContext, ContactFactors};
+use crate::forces::{self, ContactContext, ContactFactors, KernelPath};
 use crate::integrate::{self, Mobility, StepInput};
 use crate::lifecycle::{degradation_scale, growth_regulation, node_weight};
 use rayon::prelude::*;
@@ -54,6 +54,7 @@ struct Work {
     factors: ContactFactors,
     displacement: Vec<f64>,
     neighbors: NeighborList,
+    kernel: KernelPath,
 }
 
 impl Simulation {
@@ -126,6 +127,7 @@ impl Simulation {
                 factors: ContactFactors::default(),
                 displacement: Vec::new(),
                 neighbors: NeighborList::new(contact, config.neighbors.skin),
+                kernel: KernelPath::detect(),
             },
             pool: Arc::new(pool),
             config,
@@ -160,6 +162,16 @@ impl Simulation {
     pub fn cells(&self) -> &Cells {
         &self.cells
     }
+    /// Choose the evaluation of the contact kernel (default: the fastest this CPU has). Every
+    /// path gives the same bits; this exists to test that.
+    pub fn set_kernel_path(&mut self, path: KernelPath) -> Result<(), ConfigError> {
+        if !path.is_supported() {
+            return Err(ConfigError::new("kernel", format!("{path:?} is not supported by this CPU")));
+        }
+        self.work.kernel = path;
+        Ok(())
+    }
+
     /// Neighbour-list builds so far (a performance diagnostic).
     pub fn neighbor_builds(&self) -> u64 {
         self.work.neighbors.builds()
@@ -207,13 +219,12 @@ impl Simulation {
         let w = &self.work;
         observe::collect(&ObserveInput {
             config: &self.config,
-            domain: &self.domain,
+            contact: self.contact_context(),
             time: self.time(),
             cells: &self.cells,
             nodes: &w.nodes,
             axis: &w.axis,
             neighbors: &w.neighbors,
-            factors: &w.factors,
             backbone: &w.backbone,
         })
     }
@@ -238,15 +249,13 @@ impl Simulation {
         w.node_force.resize(2 * n, [0.0, 0.0]);
         w.backbone.resize(n, 0.0);
         let f = &mut w.factors;
-        f.weight.resize(n, 0.0);
-        f.scale.resize(n, 0.0);
-        f.product.resize(n, 0.0);
+        f.resize(n);
         w.axis
             .par_chunks_mut(CHUNK)
             .zip(w.nodes.par_chunks_mut(2 * CHUNK))
             .zip(f.weight.par_chunks_mut(CHUNK))
             .zip(f.scale.par_chunks_mut(CHUNK))
-            .zip(f.product.par_chunks_mut(CHUNK))
+            .zip(f.node_product.par_chunks_mut(2 * CHUNK))
             .zip(w.backbone.par_chunks_mut(CHUNK))
             .enumerate()
             .for_each(|(chunk, (((((axis, nodes), weight), scale), product), backbone))| {
@@ -259,22 +268,29 @@ impl Simulation {
                     nodes[2 * k + 1] = [c[0] - h * e[0], c[1] - h * e[1]];
                     weight[k] = node_weight(cells.growth_progress[i], m.node_weight_at_birth);
                     scale[k] = scale_at(cfg, cells, i, t);
-                    product[k] = weight[k] * scale[k];
+                    product[2 * k] = weight[k] * scale[k];
+                    product[2 * k + 1] = product[2 * k];
                     let rest = 2.0 * m.node_radius * cells.growth_progress[i];
                     let f_s = forces::backbone_force(k_int, rest, cells.separation[i], m.backbone_extension);
                     backbone[k] = if m.degrade_backbone { f_s * scale[k] } else { f_s };
                 }
             });
         w.neighbors.ensure(&w.nodes, &self.domain);
-        let ctx = ContactContext {
-            params: m,
+        let mut out = std::mem::take(&mut self.work.node_force);
+        forces::node_forces(&self.contact_context(), &self.work.nodes, &self.work.neighbors, &mut out);
+        self.work.node_force = out;
+    }
+
+    fn contact_context(&self) -> ContactContext<'_> {
+        ContactContext {
+            params: &self.config.model,
             domain: &self.domain,
-            factors: &w.factors,
-            ids: &cells.id,
+            factors: &self.work.factors,
+            ids: &self.cells.id,
             seed: self.seed,
             step: self.step,
-        };
-        forces::node_forces(&ctx, &w.nodes, &w.neighbors, &mut w.node_force);
+            path: self.work.kernel,
+        }
     }
 
     fn step_once(&mut self) -> Result<(), SimulationError> {
