@@ -34,7 +34,11 @@ fn main() {
         let start = Instant::now();
         sim.advance(5000).unwrap();
         let wall = start.elapsed().as_secs_f64();
-        println!("threads {t}: {n} nodes, {:.3e} node-steps/s, {} list builds", n as f64 * 5000.0 / wall, sim.neighbor_builds());
+        println!(
+            "threads {t}: {n} nodes, {:.3e} node-steps/s, {} list builds",
+            n as f64 * 5000.0 / wall,
+            sim.neighbor_builds()
+        );
     }
 }
 

@@ -17,9 +17,16 @@ impl ConfigError {
         ConfigError { field: field.into(), message: message.into() }
     }
 
-    /// "`field` = value: allowed"
+    /// "`field`: got value; allowed". The value is written exactly as given, in exponent
+    /// form when it is very large or small (1e300, not 301 digits).
     pub fn value(field: impl Into<String>, value: f64, allowed: &str) -> Self {
-        ConfigError { field: field.into(), message: format!("got {value}; {allowed}") }
+        let magnitude = value.abs();
+        let text = if value != 0.0 && value.is_finite() && !(1e-5..1e16).contains(&magnitude) {
+            format!("{value:e}")
+        } else {
+            format!("{value}")
+        };
+        ConfigError { field: field.into(), message: format!("got {text}; {allowed}") }
     }
 }
 

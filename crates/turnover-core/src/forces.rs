@@ -1,10 +1,10 @@
 //! Forces (docs/model.md, Forces): Hertz contact between nodes of different cells scaled by the
 //! pair weight W_ij, the wall of the disk, and the non-linear backbone spring.
 //!
-//! The contact law is written once (`pair_magnitude`, `wall_magnitude`). Two evaluations of the
-//! per-node kernel use it: a portable one, and on x86-64 CPUs with AVX2 a vectorised one (module
-//! `avx2`) that evaluates four listed pairs per instruction with the same IEEE operations in the
-//! same order, so both give the same bits (decision 0013). Each node's force is the sum of its
+//! The contact law is written once (`pair_magnitude`, `wall_magnitude`). The kernel that applies
+//! it to the neighbour list is compiled twice, for any CPU and for x86-64 CPUs with AVX2 (chosen
+//! at run time); both do the same IEEE operations in the same order and give the same bits
+//! (decision 0013). Each node's force is the sum of its
 //! pair forces in ascending neighbour order; a listed pair out of contact adds exactly zero, so
 //! the sum does not depend on when the list was built (decision 0004) nor on the thread count.
 
@@ -58,7 +58,7 @@ pub fn hertz(k: f64, w: f64, delta: f64) -> f64 {
 
 /// The contact law of one pair at squared distance r2 > 0: the force on a from b is m d, with
 /// m = K W delta^{3/2} / r, delta = max(2R - r, 0), r = |d|; exactly 0 out of contact. The
-/// vectorised kernel repeats these operations in this order (`avx2::pairs`).
+/// kernel evaluates it for many pairs in one element-wise loop, which the compiler vectorises.
 #[inline(always)]
 pub fn pair_magnitude(k: f64, w: f64, contact: f64, r2: f64) -> f64 {
     let r = r2.sqrt();
@@ -152,21 +152,38 @@ struct Space {
     period: Vec2,
     /// Disk radius; the wall acts only if `WALL`.
     radius: f64,
+    /// Whether one shift by a period is the minimum image of any two nodes: |d| < 3L/2, which
+    /// holds for L >= 4 because nodes lie within a backbone of the box.
+    one_shift: bool,
 }
 
 impl Space {
     fn of(domain: &Domain) -> Space {
         let radius = if let Domain::Disk { radius } = *domain { radius } else { 0.0 };
-        Space { period: domain.periods(), radius }
+        let period = domain.periods();
+        Space { period, radius, one_shift: period.iter().all(|&l| l == 0.0 || l >= 4.0) }
     }
 
     /// Minimum image with the axes' periodicity fixed at compile time.
     #[inline(always)]
     fn image<const PX: bool, const PY: bool>(&self, d: Vec2) -> Vec2 {
         [
-            if PX { min_image_1(d[0], self.period[0]) } else { d[0] },
-            if PY { min_image_1(d[1], self.period[1]) } else { d[1] },
+            if PX { self.image_1(d[0], self.period[0]) } else { d[0] },
+            if PY { self.image_1(d[1], self.period[1]) } else { d[1] },
         ]
+    }
+
+    /// `min_image_1` without branches where one shift suffices (the same value, up to the sign
+    /// of a zero, which no sum can tell).
+    #[inline(always)]
+    fn image_1(&self, d: f64, period: f64) -> f64 {
+        if !self.one_shift {
+            return min_image_1(d, period);
+        }
+        let half = 0.5 * period;
+        let above = if d > half { period } else { 0.0 };
+        let below = if d < -half { period } else { 0.0 };
+        d - above + below
     }
 }
 
@@ -182,20 +199,22 @@ struct Law {
 /// External force (contacts + wall) on every node into `out` (len = nodes.len()).
 pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborList, out: &mut [Vec2]) {
     let p = ctx.params;
-    let law = Law { k: p.hertz_stiffness, contact: 2.0 * p.node_radius, k_wall: p.wall_k(), node_radius: p.node_radius };
+    let law =
+        Law { k: p.hertz_stiffness, contact: 2.0 * p.node_radius, k_wall: p.wall_k(), node_radius: p.node_radius };
     let space = Space::of(ctx.domain);
-    // the vector kernel applies one periodic correction per axis, which is the minimum image
-    // only while |d| < 3L/2: nodes lie within a backbone of the box, so L >= 4 suffices
-    let vector = ctx.path == KernelPath::Avx2
-        && ctx.path.is_supported()
-        && p.dead_contact_rule == DeadContactRule::Product
-        && space.period.iter().all(|&l| l == 0.0 || l >= 4.0);
+    let vector = ctx.path == KernelPath::Avx2 && ctx.path.is_supported();
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, forces)| {
         let first = chunk * CHUNK;
         match *ctx.domain {
-            Domain::Periodic1D { .. } => run::<true, false, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
-            Domain::Periodic2D { .. } => run::<true, true, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
-            Domain::Disk { .. } => run::<false, false, true>(ctx, &law, &space, nodes, neighbors, first, forces, vector),
+            Domain::Periodic1D { .. } => {
+                run::<true, false, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
+            }
+            Domain::Periodic2D { .. } => {
+                run::<true, true, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
+            }
+            Domain::Disk { .. } => {
+                run::<false, false, true>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
+            }
         }
     });
 }
@@ -219,42 +238,61 @@ fn run<const PX: bool, const PY: bool, const WALL: bool>(
         return;
     }
     let _ = vector;
-    for (offset, f) in out.iter_mut().enumerate() {
+    chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out);
+}
+
+/// Forces of nodes first .. first + out.len(), one scalar pair at a time.
+#[inline(always)]
+fn chunk<const PX: bool, const PY: bool, const WALL: bool>(
+    ctx: &ContactContext,
+    law: &Law,
+    space: &Space,
+    nodes: &[Vec2],
+    neighbors: &NeighborList,
+    first: usize,
+    out: &mut [Vec2],
+) {
+    for (offset, f_out) in out.iter_mut().enumerate() {
         let a = first + offset;
-        let mut acc = [0.0, 0.0];
+        let mut f = [0.0, 0.0];
         for &b in neighbors.of(a) {
-            pair_into::<PX, PY>(ctx, law, space, nodes, a, b as usize, &mut acc);
+            let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+            f[0] += p[0];
+            f[1] += p[1];
         }
-        *f = finish::<WALL>(ctx, law, space, nodes[a], a, acc);
+        *f_out = finish::<WALL>(ctx, law, space, nodes[a], a, f);
     }
 }
 
-/// Add the force on node a from node b to `acc` (the scalar evaluation of one listed pair).
+/// The force on node a from node b.
 #[inline(always)]
-fn pair_into<const PX: bool, const PY: bool>(
+fn pair_force<const PX: bool, const PY: bool>(
     ctx: &ContactContext,
     law: &Law,
     space: &Space,
     nodes: &[Vec2],
     a: usize,
     b: usize,
-    acc: &mut Vec2,
-) {
+) -> Vec2 {
     let (x, y) = (nodes[a], nodes[b]);
     let d = space.image::<PX, PY>([x[0] - y[0], x[1] - y[1]]);
     let r2 = d[0] * d[0] + d[1] * d[1];
     let w = ctx.factors.pair_weight(a, b, ctx.params.dead_contact_rule);
     if r2 == 0.0 {
-        let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
-        let u = coincident_direction(ctx.seed, ctx.step, label(a), label(b), ctx.domain.is_1d());
-        let m = hertz(law.k, w, law.contact);
-        acc[0] += m * u[0];
-        acc[1] += m * u[1];
-        return;
+        return coincident_force(ctx, law, a, b, w);
     }
     let m = pair_magnitude(law.k, w, law.contact, r2);
-    acc[0] += m * d[0];
-    acc[1] += m * d[1];
+    [m * d[0], m * d[1]]
+}
+
+/// The force on node a from node b at the same position: K W (2R)^{3/2} along a random
+/// direction.
+#[cold]
+fn coincident_force(ctx: &ContactContext, law: &Law, a: usize, b: usize, w: f64) -> Vec2 {
+    let label = |n: usize| 2 * ctx.ids[n / 2] + (n % 2) as u64;
+    let u = coincident_direction(ctx.seed, ctx.step, label(a), label(b), ctx.domain.is_1d());
+    let m = hertz(law.k, w, law.contact);
+    [m * u[0], m * u[1]]
 }
 
 /// The contact sum of node a plus its wall force.
@@ -286,7 +324,12 @@ pub struct Contact {
 
 /// Every listed pair in contact (r < 2R), each once (a < b), in ascending order: the same law
 /// as the step, for the observables (virial, contacts).
-pub fn for_each_contact(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborList, mut visit: impl FnMut(Contact)) {
+pub fn for_each_contact(
+    ctx: &ContactContext,
+    nodes: &[Vec2],
+    neighbors: &NeighborList,
+    mut visit: impl FnMut(Contact),
+) {
     let p = ctx.params;
     let contact = 2.0 * p.node_radius;
     for a in 0..nodes.len() {
@@ -322,19 +365,18 @@ pub fn wall_force(ctx: &ContactContext, x: Vec2, a: usize) -> (f64, f64) {
 
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
-    //! The kernel with four listed pairs per AVX2 instruction: the same IEEE operations as
-    //! `pair_magnitude` (no fused multiply-add), and the four pair forces added to the node's
-    //! sum one by one in list order, so the result has the bits of the portable kernel.
+    //! The kernel with four listed pairs of a node per AVX2 instruction: the IEEE operations of
+    //! `pair_magnitude` in its order (no fused multiply-add), and the four pair forces added to
+    //! the node's sum one by one in list order, so the result has the bits of `chunk`.
 
     use std::arch::x86_64::*;
 
-    use super::{finish, pair_into, ContactContext, Law, NeighborList, Space, Vec2};
+    use super::{finish, pair_force, ContactContext, Law, NeighborList, Space, Vec2};
 
-    /// Forces of nodes first.. first + out.len().
+    /// Forces of nodes first .. first + out.len().
     ///
     /// # Safety
-    /// The CPU must support AVX2. The list's indices must be below nodes.len() (the list was
-    /// built from these nodes, `NeighborList::ensure`).
+    /// The CPU must support AVX2.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn chunk<const PX: bool, const PY: bool, const WALL: bool>(
         ctx: &ContactContext,
@@ -346,43 +388,43 @@ mod avx2 {
         out: &mut [Vec2],
     ) {
         let weight = &ctx.factors.node_product;
-        assert_eq!(weight.len(), nodes.len());
+        // the list's entries are below its node count (`NeighborList::build`), which makes
+        // every load below in bounds
+        assert!(weight.len() == nodes.len() && neighbors.node_count() == nodes.len());
+        if !space.one_shift || ctx.params.dead_contact_rule != crate::params::DeadContactRule::Product {
+            return super::chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out);
+        }
         let base = nodes.as_ptr() as *const f64;
         let k = _mm256_set1_pd(law.k);
         let contact = _mm256_set1_pd(law.contact);
         let zero = _mm256_setzero_pd();
         let (lx, hx) = (_mm256_set1_pd(space.period[0]), _mm256_set1_pd(0.5 * space.period[0]));
         let (ly, hy) = (_mm256_set1_pd(space.period[1]), _mm256_set1_pd(0.5 * space.period[1]));
-        let image = |d: __m256d, l: __m256d, h: __m256d| {
-            // d - L where d > L/2, d + L where d < -L/2 (min_image_1 for |d| < 3L/2)
-            let above = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d, h), l);
-            let below = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(d, _mm256_sub_pd(zero, h)), l);
-            _mm256_add_pd(_mm256_sub_pd(d, above), below)
-        };
         for (offset, f_out) in out.iter_mut().enumerate() {
             let a = first + offset;
             let x = nodes[a];
             let (xa, ya) = (_mm256_set1_pd(x[0]), _mm256_set1_pd(x[1]));
             let wa = _mm256_set1_pd(weight[a]);
-            let list = neighbors.of(a);
             let mut f = _mm_setzero_pd();
-            for q in list.chunks(4) {
+            for q in neighbors.of(a).chunks(4) {
                 // a partial quad repeats its first pair in the unused lanes, which are not added
                 let j = |l: usize| *q.get(l).unwrap_or(&q[0]) as usize;
                 let (j0, j1, j2, j3) = (j(0), j(1), j(2), j(3));
-                let p0 = _mm_loadu_pd(base.add(2 * j0));
-                let p1 = _mm_loadu_pd(base.add(2 * j1));
-                let p2 = _mm_loadu_pd(base.add(2 * j2));
-                let p3 = _mm_loadu_pd(base.add(2 * j3));
-                let lo = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(p0), p2); // x0 y0 x2 y2
-                let hi = _mm256_insertf128_pd::<1>(_mm256_castpd128_pd256(p1), p3); // x1 y1 x3 y3
+                let lo = _mm256_insertf128_pd::<1>(
+                    _mm256_castpd128_pd256(_mm_loadu_pd(base.add(2 * j0))),
+                    _mm_loadu_pd(base.add(2 * j2)),
+                ); // x0 y0 x2 y2
+                let hi = _mm256_insertf128_pd::<1>(
+                    _mm256_castpd128_pd256(_mm_loadu_pd(base.add(2 * j1))),
+                    _mm_loadu_pd(base.add(2 * j3)),
+                ); // x1 y1 x3 y3
                 let mut dx = _mm256_sub_pd(xa, _mm256_unpacklo_pd(lo, hi)); // lanes: pairs 0 1 2 3
                 let mut dy = _mm256_sub_pd(ya, _mm256_unpackhi_pd(lo, hi));
                 if PX {
-                    dx = image(dx, lx, hx);
+                    dx = image(dx, lx, hx, zero);
                 }
                 if PY {
-                    dy = image(dy, ly, hy);
+                    dy = image(dy, ly, hy, zero);
                 }
                 let r2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
                 if _mm256_movemask_pd(_mm256_cmp_pd::<_CMP_EQ_OQ>(r2, zero)) != 0 {
@@ -390,7 +432,8 @@ mod avx2 {
                     let mut acc = [0.0; 2];
                     _mm_storeu_pd(acc.as_mut_ptr(), f);
                     for &b in q {
-                        pair_into::<PX, PY>(ctx, law, space, nodes, a, b as usize, &mut acc);
+                        let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+                        acc = [acc[0] + p[0], acc[1] + p[1]];
                     }
                     f = _mm_loadu_pd(acc.as_ptr());
                     continue;
@@ -401,14 +444,12 @@ mod avx2 {
                     *weight.get_unchecked(j1),
                     *weight.get_unchecked(j0),
                 );
-                // k * w * delta * sqrt(delta) / r with w = w_a w_b, in the order of `pair_magnitude`
+                // `pair_magnitude` with w = w_a w_b, operation by operation
                 let w = _mm256_mul_pd(wa, wb);
                 let r = _mm256_sqrt_pd(r2);
                 let delta = _mm256_max_pd(_mm256_sub_pd(contact, r), zero);
-                let m = _mm256_div_pd(
-                    _mm256_mul_pd(_mm256_mul_pd(_mm256_mul_pd(k, w), delta), _mm256_sqrt_pd(delta)),
-                    r,
-                );
+                let kwd = _mm256_mul_pd(_mm256_mul_pd(k, w), delta);
+                let m = _mm256_div_pd(_mm256_mul_pd(kwd, _mm256_sqrt_pd(delta)), r);
                 let (fx, fy) = (_mm256_mul_pd(m, dx), _mm256_mul_pd(m, dy));
                 // (fx, fy) of each pair as one 128-bit value, added in list order
                 let even = _mm256_unpacklo_pd(fx, fy); // pairs 0 and 2
@@ -424,10 +465,18 @@ mod avx2 {
                     f = _mm_add_pd(f, _mm256_extractf128_pd::<1>(odd));
                 }
             }
-            let mut f_sum = [0.0; 2];
-            _mm_storeu_pd(f_sum.as_mut_ptr(), f);
-            let f = f_sum;
-            *f_out = finish::<WALL>(ctx, law, space, x, a, f);
+            let mut sum = [0.0; 2];
+            _mm_storeu_pd(sum.as_mut_ptr(), f);
+            *f_out = finish::<WALL>(ctx, law, space, x, a, sum);
         }
+    }
+
+    /// `Space::image_1` of four separations: d - L where d > L/2, d + L where d < -L/2.
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn image(d: __m256d, l: __m256d, half: __m256d, zero: __m256d) -> __m256d {
+        let above = _mm256_and_pd(_mm256_cmp_pd::<_CMP_GT_OQ>(d, half), l);
+        let below = _mm256_and_pd(_mm256_cmp_pd::<_CMP_LT_OQ>(d, _mm256_sub_pd(zero, half)), l);
+        _mm256_add_pd(_mm256_sub_pd(d, above), below)
     }
 }

@@ -279,7 +279,7 @@ impl Config {
         let cfg: Config = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
             let field = if path == "." { "config".to_string() } else { path };
-            ConfigError::new(field, e.into_inner().message().to_string())
+            ConfigError::new(field, plain_message(e.into_inner().message()))
         })?;
         cfg.resolve()
     }
@@ -402,6 +402,7 @@ impl Config {
                 "must be >= -run.equilibration_time (the start time)",
             ));
         }
+        self.validate_clock()?;
         if self.run.max_cells == 0 {
             return Err(ConfigError::new("run.max_cells", "must be >= 1"));
         }
@@ -433,6 +434,27 @@ impl Config {
         self.validate_size()
     }
 
+    /// The clock t = -T_eq + n dt must resolve a step over the whole run: beyond
+    /// |t| = `MAX_CLOCK_STEPS` dt, t + dt rounds to within a millionth of a step of t (the
+    /// tolerance of `Simulation::steps_until`), and far beyond it t + dt == t and the run
+    /// would never end. Checked for both ends of the run, so the step count is bounded too.
+    fn validate_clock(&self) -> Result<(), ConfigError> {
+        let limit = MAX_CLOCK_STEPS * self.dt;
+        let allowed = format!(
+            "the clock t = -run.equilibration_time + n dt resolves a step of dt = {} only for |t| <= 2^32 dt = {}; \
+             shorten the run or raise dt",
+            short_number(self.dt),
+            short_number(limit),
+        );
+        if self.run.equilibration_time > limit {
+            return Err(ConfigError::value("run.equilibration_time", self.run.equilibration_time, &allowed));
+        }
+        if self.run.final_time.abs() > limit {
+            return Err(ConfigError::value("run.final_time", self.run.final_time, &allowed));
+        }
+        Ok(())
+    }
+
     /// A periodic side must hold three neighbour-search bins (so minimum image is unique),
     /// and a disk must hold one full-grown cell.
     fn validate_size(&self) -> Result<(), ConfigError> {
@@ -458,7 +480,7 @@ impl Config {
                 Err(ConfigError::value(
                     field,
                     v,
-                    &format!("is too small: a periodic side must be >= 3 (2R + skin) = {}", 3.0 * bin),
+                    &format!("is too small: a periodic side must be >= 3 (2R + skin) = {}", short_number(3.0 * bin)),
                 ))
             } else {
                 Ok(())
@@ -478,7 +500,7 @@ impl Config {
                     Err(ConfigError::value(
                         "geometry.radius",
                         r,
-                        &format!("is too small: must be >= 4R = {min} to hold one cell"),
+                        &format!("is too small: must be >= 4R = {} to hold one cell", short_number(min)),
                     ))
                 } else {
                     Ok(())
@@ -534,6 +556,80 @@ impl Geometry {
         }
         Ok(self)
     }
+}
+
+/// |t| / dt beyond which the clock no longer resolves a millionth of a step: 2^32, since an
+/// f64 holds 52 bits after the leading one and 2^32 2^-52 = 2^-20 < 1e-6.
+pub const MAX_CLOCK_STEPS: f64 = 4_294_967_296.0;
+
+/// A derived number for a message, to 6 significant digits: 3.9, not 3.9000000000000004.
+fn short_number(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if !(-4..15).contains(&magnitude) {
+        let text = format!("{v:.5e}");
+        let (mantissa, exponent) = text.split_once('e').expect("exponent format");
+        return format!("{}e{exponent}", trim_zeros(mantissa));
+    }
+    let decimals = (5 - magnitude).max(0) as usize;
+    trim_zeros(&format!("{v:.decimals$}")).to_string()
+}
+
+fn trim_zeros(text: &str) -> &str {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
+    } else {
+        text
+    }
+}
+
+/// serde's message in the words of a config file: "a number" for f64, "an integer >= 0" for
+/// u64, and for an unknown key or variant the closest allowed name, if one is close.
+fn plain_message(message: &str) -> String {
+    let mut text = message
+        .replace("expected f64", "expected a number")
+        .replace("expected u64", "expected an integer >= 0")
+        .replace("expected usize", "expected an integer >= 0")
+        .replace("expected an array of length 2", "expected a list of 2 numbers");
+    for kind in ["field", "variant"] {
+        let Some(rest) = text.strip_prefix(&format!("unknown {kind} `")) else { continue };
+        let Some((given, allowed)) = rest.split_once('`') else { continue };
+        let names: Vec<&str> = allowed.split('`').skip(1).step_by(2).collect();
+        if let Some(close) = closest(given, &names) {
+            text = format!("unknown {kind} `{given}`: did you mean `{close}`?");
+        }
+        break;
+    }
+    text
+}
+
+/// The name within edit distance max(1, len / 3) of `given` (the nearest), if any.
+fn closest<'a>(given: &str, names: &[&'a str]) -> Option<&'a str> {
+    let bound = (given.chars().count() / 3).max(1);
+    names
+        .iter()
+        .map(|&name| (edit_distance(given, name), name))
+        .filter(|&(d, _)| d <= bound)
+        .min_by_key(|&(d, _)| d)
+        .map(|(_, name)| name)
+}
+
+/// Levenshtein distance (insertions, deletions, substitutions) between two strings.
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diagonal = row[0];
+        row[0] = i + 1;
+        for (j, &cb) in b.iter().enumerate() {
+            let next = (diagonal + usize::from(ca != cb)).min(row[j] + 1).min(row[j + 1] + 1);
+            diagonal = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
 }
 
 fn finite(field: &str, v: f64) -> Result<(), ConfigError> {

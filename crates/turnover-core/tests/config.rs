@@ -69,3 +69,47 @@ fn bad_inputs_name_the_field() {
         assert!(e.starts_with(field) || e.contains(&format!("`{field}`")), "{field:?} not named first in: {e}");
     }
 }
+
+const ONE_CLONE: &str = "[[clones]]\nname = \"A\"\ndegradation_factor = 0.0\n";
+
+#[test]
+fn a_run_the_clock_cannot_count_is_refused_naming_the_field() {
+    // t + dt == t from t = -1e300 on: the run would never end
+    let e = error(&format!("{ONE_CLONE}[run]\nequilibration_time = 1e300"));
+    assert!(e.starts_with("run.equilibration_time: got 1e300"), "{e}");
+    assert!(e.contains("resolves a step of dt = 0.002 only for |t| <= 2^32 dt = 8589935"), "{e}");
+    let e = error(&format!("{ONE_CLONE}[run]\nfinal_time = 1e300"));
+    assert!(e.starts_with("run.final_time: got 1e300"), "{e}");
+    // a tiny dt makes a default run too long for the clock: the field named is the end
+    let e = error(&format!("dt = 1e-12\n{ONE_CLONE}"));
+    assert!(e.starts_with("run.equilibration_time: got 1000"), "{e}");
+    assert!(e.contains("dt = 1e-12"), "{e}");
+    // the limit is 2^32 steps from t = 0 at either end, inclusive
+    let limit = 4_294_967_296.0 * 2e-3;
+    assert!(Config::from_toml(&format!("{ONE_CLONE}[run]\nfinal_time = {limit:?}"), "ok").is_ok());
+    assert!(Config::from_toml(&format!("{ONE_CLONE}[run]\nfinal_time = {:?}", limit * 1.001), "x").is_err());
+    // the paper's longest runs are far inside it
+    let paper = format!("dt = 0.001\n{ONE_CLONE}[run]\nequilibration_time = 1000.0\nfinal_time = 100000.0");
+    assert!(Config::from_toml(&paper, "paper").is_ok());
+}
+
+#[test]
+fn messages_say_what_a_config_file_holds() {
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"periodic-2d\"\nsize = [3.0, 50.0]"));
+    assert_eq!(e, "geometry.size[0]: got 3; is too small: a periodic side must be >= 3 (2R + skin) = 3.9");
+    let e = error(&format!("{ONE_CLONE}[model]\ngrowth_rate = \"fast\""));
+    assert_eq!(e, "model.growth_rate: invalid type: string \"fast\", expected a number");
+    let e = error(&format!("{ONE_CLONE}[run]\nseed = \"x\""));
+    assert_eq!(e, "run.seed: invalid type: string \"x\", expected an integer >= 0");
+    let e = error(&format!("{ONE_CLONE}[model]\ngrowth_rat = 0.2"));
+    assert_eq!(e, "model.growth_rat: unknown field `growth_rat`: did you mean `growth_rate`?");
+    let e = error(&format!("gometry = {{ kind = \"disk\" }}\n{ONE_CLONE}"));
+    assert_eq!(e, "gometry: unknown field `gometry`: did you mean `geometry`?");
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"perodic-2d\""));
+    assert_eq!(e, "geometry.kind: unknown variant `perodic-2d`: did you mean `periodic-2d`?");
+    // nothing close: the allowed names are listed
+    let e = error(&format!("{ONE_CLONE}[model]\nviscosity = 1.0"));
+    assert!(e.starts_with("model.viscosity: unknown field `viscosity`, expected one of `node_radius`"), "{e}");
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"sphere\""));
+    assert!(e.contains("expected one of `periodic-1d`, `periodic-2d`, `disk`"), "{e}");
+}

@@ -116,3 +116,43 @@ fn dead_cell_forces_scale_with_degradation() {
         assert!((f.node_forces[1][0][0] - expected).abs() < 1e-12, "E = {e}");
     }
 }
+
+/// The AVX2 kernel and the portable one do the same IEEE operations in the same order: their
+/// forces, and whole trajectories with growth, division, death and degradation, agree bit for
+/// bit in every geometry (decision 0013). On a CPU without AVX2 only the portable path runs.
+#[test]
+fn every_kernel_path_gives_the_same_bits() {
+    use turnover_core::forces::KernelPath;
+    if !KernelPath::Avx2.is_supported() {
+        eprintln!("this CPU has no AVX2: only the portable kernel runs here");
+        return;
+    }
+    for (kind, size, n) in
+        [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
+    {
+        let cfg = config(kind, size, &[-5.0, 3.0]).resolve().unwrap();
+        let domain = Domain::from_geometry(&cfg.geometry);
+        let mut cells = random_cells(&domain, n, 11, 0.0, 2);
+        // two coincident nodes of different cells: the kernel's scalar branch
+        cells[1].center = cells[0].center;
+        cells[1].angle = cells[0].angle;
+        cells[1].separation = cells[0].separation;
+        let run = |path: KernelPath| {
+            let mut sim = Simulation::from_cells(cfg.clone(), 1, 0.0, cells.clone()).unwrap();
+            sim.set_kernel_path(path).unwrap();
+            let first = sim.forces();
+            sim.advance(3000).unwrap();
+            (first, sim.forces(), sim.cells().clone())
+        };
+        let (f_portable, g_portable, c_portable) = run(KernelPath::Portable);
+        let (f_avx2, g_avx2, c_avx2) = run(KernelPath::Avx2);
+        let bits = |f: &turnover_core::ForceReport| -> Vec<u64> {
+            f.node_forces.iter().flatten().flatten().map(|x| x.to_bits()).collect()
+        };
+        assert_eq!(bits(&f_portable), bits(&f_avx2), "{kind:?}: forces of the start state");
+        assert_eq!(bits(&g_portable), bits(&g_avx2), "{kind:?}: forces after 3000 steps");
+        // Debug prints every f64 to its shortest round-trip form (NaN included, which == is not)
+        assert_eq!(format!("{c_portable:?}"), format!("{c_avx2:?}"), "{kind:?}: cells after 3000 steps");
+        assert!(c_portable.alive.iter().any(|a| !a), "{kind:?}: the run should have dead cells");
+    }
+}
