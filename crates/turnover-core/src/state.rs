@@ -138,25 +138,10 @@ impl Cells {
     }
 }
 
-/// (sin x, cos x), the same bits as `x.sin()` and `x.cos()`. With glibc this is one call of its
-/// `sincos`, which shares the argument reduction: 30 to 45 % less time than the two calls, and
-/// the axis is a fifth of a step of the fixed-N system. glibc builds sincos from the kernels of
-/// sin and cos; that the bits agree was checked on 2e8 random angles (glibc 2.36), and the test
-/// `sin_cos_gives_the_bits_of_sin_and_cos` checks it on every platform the tests run on.
+/// (sin x, cos x) from the `libm` crate (musl's argument reduction and kernels, shared by both):
+/// pure Rust, so the same bits on every platform, and no symbol of one C library (glibc's
+/// `sincos`). Both are within one ulp of the exact values.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    #[cfg(all(target_os = "linux", target_env = "gnu"))]
-    {
-        extern "C" {
-            fn sincos(x: f64, sin: *mut f64, cos: *mut f64);
-        }
-        let (mut s, mut c) = (0.0, 0.0);
-        // SAFETY: glibc's sincos writes one f64 through each pointer, both valid and distinct.
-        unsafe { sincos(x, &mut s, &mut c) };
-        (s, c)
-    }
-    #[cfg(not(all(target_os = "linux", target_env = "gnu")))]
-    {
-        (x.sin(), x.cos())
-    }
+    libm::sincos(x)
 }

@@ -35,7 +35,7 @@ from turnover.analysis.tables import homeostasis_table, pair_table
 from turnover.config import Config
 from turnover.figures import paper
 from turnover.figures.movie import movie
-from turnover.io.study_dir import axis_value, load_study, read_index
+from turnover.io.study_dir import axis_value, load_study, require_index
 from turnover.io.trajectory import frame_count, read_frame
 from turnover.study import StudyError
 
@@ -75,9 +75,7 @@ class _Study:
 
 
 def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study:
-    index = read_index(path)
-    if index is None:
-        raise StudyError(f"{path}: not a turnover study directory (no index.json)")
+    index = require_index(path)
     axes = _sweep_axes(index)
     for key in select:
         if key not in axes:

@@ -87,6 +87,19 @@ def read_index(out: str | os.PathLike[str]) -> dict[str, Any] | None:
     return index
 
 
+def require_index(out: str | os.PathLike[str]) -> dict[str, Any]:
+    """index.json of a study directory; raises StudyError saying whether the directory is
+    missing or holds no study."""
+    out = Path(out)
+    if not out.is_dir():
+        what = "is not a directory" if out.exists() else "no such directory"
+        raise StudyError(f"{out}: {what} (expected a study directory from turnover sweep)")
+    index = read_index(out)
+    if index is None:
+        raise StudyError(f"{out}: not a turnover study directory (no {INDEX_FILE})")
+    return index
+
+
 def write_index(out: str | os.PathLike[str], index: dict[str, Any]) -> None:
     """Write index.json atomically (a reader sees the old index or the whole new one)."""
     index = {**index, "updated": now(), "turnover_version": __version__, "git_commit": git_commit()}
@@ -108,9 +121,7 @@ def describe_study(out: str | os.PathLike[str]) -> dict[str, Any]:
     """What a study directory holds: the study, its state points by kind, its runs by state
     (from each run's status.json; ``pending`` for runs not started) and the bytes on disk."""
     out = Path(out)
-    index = read_index(out)
-    if index is None:
-        raise StudyError(f"{out}: not a turnover study directory (no {INDEX_FILE})")
+    index = require_index(out)
     points: dict[str, int] = {}
     for p in index["points"]:
         points[p["kind"]] = points.get(p["kind"], 0) + 1
@@ -161,9 +172,7 @@ def load_study(
     which are real.
     """
     out = Path(out)
-    index = read_index(out)
-    if index is None:
-        raise StudyError(f"{out}: not a turnover study directory (no {INDEX_FILE})")
+    index = require_index(out)
     kinds = [
         k for k in ("competition", "homeostasis") if any(p["kind"] == k for p in index["points"])
     ]
@@ -407,6 +416,7 @@ __all__ = [
     "STUDY_FILE",
     "load_study",
     "read_index",
+    "require_index",
     "sha256_file",
     "write_index",
 ]
