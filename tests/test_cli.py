@@ -175,6 +175,14 @@ def test_figures_of_a_directory_that_is_no_study(tmp_path):
     assert "Traceback" not in result.output
 
 
+def test_figures_of_a_directory_that_does_not_exist(tmp_path):
+    missing = tmp_path / "nosuch"
+    result = CliRunner().invoke(main, ["figures", str(missing), "--out", str(tmp_path / "f")])
+    assert result.exit_code == 1
+    assert f"{missing}: no such directory" in result.output
+    assert "index.json" not in result.output
+
+
 def test_demo_study_error_is_one_line_without_traceback(tmp_path):
     bad = tmp_path / "bad.toml"
     bad.write_text('[study]\nname = "x"\nseed = 1\ndegradation_factors = [0]\nrealisatons = 2\n')

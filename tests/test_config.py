@@ -175,6 +175,32 @@ def test_error_message_names_the_value():
         Config(clones=two_clones(), model={"death_rate": -0.5})
 
 
+def test_messages_round_derived_numbers_say_a_number_and_suggest_the_close_key():
+    """Issue 17, item 9: the binding passes the engine's messages through unchanged."""
+    with pytest.raises(ConfigError) as e:
+        Config(clones=two_clones(), geometry={"kind": "periodic-2d", "size": [3.0, 50.0]})
+    assert str(e.value).endswith("a periodic side must be >= 3 (2R + skin) = 3.9")
+    with pytest.raises(ConfigError, match=r"^model\.growth_rate: .*expected a number$"):
+        Config(clones=two_clones(), model={"growth_rate": "fast"})
+    with pytest.raises(ConfigError) as e:
+        Config(clones=two_clones(), model={"growth_rat": 0.2})
+    assert str(e.value) == "model.growth_rat: unknown field `growth_rat`: did you mean `growth_rate`?"
+
+
+@pytest.mark.parametrize(
+    ("fields", "named"),
+    [
+        ({"run": {"equilibration_time": 1e300}}, "run.equilibration_time: got 1e300"),
+        ({"run": {"final_time": 1e300}}, "run.final_time: got 1e300"),
+        ({"dt": 1e-12}, "run.equilibration_time: got 1000"),
+    ],
+)
+def test_a_run_the_clock_cannot_count_is_refused(fields, named):
+    """Issue 17, item 8: t + dt == t at |t| = 1e300, so the run would never end."""
+    with pytest.raises(ConfigError, match=rf"^{named}; the clock .* resolves a step"):
+        Config(clones=two_clones(), **fields)
+
+
 def test_missing_file_names_the_path(tmp_path):
     path = tmp_path / "nowhere.toml"
     with pytest.raises(ConfigError, match=r"nowhere\.toml"):

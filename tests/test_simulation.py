@@ -179,6 +179,17 @@ def test_run_defaults_to_final_time_and_never_goes_back():
     assert sim.step == steps
 
 
+def test_run_until_a_time_the_clock_cannot_reach_is_refused():
+    """Issue 17, item 8: from t = -20 the steps to t = 1e300 cannot be counted (t + dt == t
+    long before), so the run would never end; it is refused as the config would refuse it."""
+    sim = Simulation(box())
+    with pytest.raises(ConfigError, match=r"^run\.final_time: got 1e300; the clock"):
+        sim.run(until=1e300)
+    with pytest.raises(ConfigError, match=r"^run\.final_time: got inf"):
+        sim.run(until=math.inf)
+    assert sim.step == 0
+
+
 def test_progress_bar_runs(capsys):
     sim = Simulation(box(run={"equilibration_time": 2.0, "final_time": 0.0}))
     sim.run(progress=True)

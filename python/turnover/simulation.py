@@ -99,14 +99,18 @@ class Simulation:
 
         Runs in chunks of about one time unit; a progress bar (time reached, cells present)
         updates between chunks when `progress` is true. Does nothing if `until` is not later
-        than the current time. Raises SimulationError on a blow-up (NaN, or a node moving
-        more than a node radius in one step); the message names the step and the cell.
+        than the current time. Raises ConfigError (naming ``run.final_time``) for an `until`
+        the clock cannot reach, as the config would, and SimulationError on a blow-up (NaN, or
+        a node moving more than a node radius in one step); the message names the step and
+        the cell.
         """
         engine = self._engine
         target = float(self.config.run["final_time"] if until is None else until)
         total = engine.steps_until(target)
         if total <= 0:
             return
+        if until is not None:  # the engine's rules for a final time: finite, on the clock
+            self.config.with_values({"run.final_time": target})
         chunk = max(1, round(CHUNK_TIME / engine.dt))
         start = engine.time
         with tqdm(

@@ -1,7 +1,7 @@
 //! The fixed-N mechanics of the LAMMPS side-by-side benchmark: the rotational mobility option
 //! (`model.disk_rotational_drag`), frozen cells (`model.lifecycle = false`), and the two
-//! speed-ups that must not change a bit (glibc's sincos for the axis, neighbour-list checks
-//! skipped while the summed step displacements stay below skin/2).
+//! speed-ups that must not change a bit (neighbour-list checks skipped while the summed step
+//! displacements stay below skin/2), and the accuracy of the cell axis' sin and cos.
 
 mod common;
 
@@ -97,10 +97,11 @@ fn frozen_cells_keep_their_cycle_state_while_they_move() {
     assert!(max_abs_diff(&after.center, &before.center) > 1e-3, "the mechanics ran");
 }
 
-/// glibc's sincos gives the bits of sin and cos (what `Cells::axis` relied on before it used
-/// sincos); on other platforms `sin_cos` is sin and cos.
+/// `sin_cos` (libm's, the same bits on every platform) is within one ulp of the platform's sin
+/// and cos, themselves within one ulp of the exact values, over the angles a cell can have and
+/// far beyond.
 #[test]
-fn sin_cos_gives_the_bits_of_sin_and_cos() {
+fn sin_cos_is_within_one_ulp_of_sin_and_cos() {
     let mut s = 0x2545_f491_4f6c_dd1du64;
     let mut next = move || {
         s ^= s << 13;
@@ -108,18 +109,19 @@ fn sin_cos_gives_the_bits_of_sin_and_cos() {
         s ^= s << 17;
         (s >> 11) as f64 / (1u64 << 53) as f64
     };
+    let ulps = |a: f64, b: f64| (a.to_bits() as i64 - b.to_bits() as i64).unsigned_abs();
     let special = [0.0, -0.0, 1e-300, -1e-300, 1e-9, 0.855469, 2.426265, std::f64::consts::PI, -std::f64::consts::PI];
     let random = (0..1_000_000).map(|k| {
         let u = 2.0 * next() - 1.0;
         if k % 10 == 0 {
-            u * 1e6 // large arguments take glibc's other range reduction
+            u * 1e6 // large arguments take another range reduction
         } else {
             u * std::f64::consts::PI
         }
     });
     for x in special.into_iter().chain(random) {
         let (sin, cos) = sin_cos(x);
-        assert_eq!((sin.to_bits(), cos.to_bits()), (x.sin().to_bits(), x.cos().to_bits()), "x = {x:e}");
+        assert!(ulps(sin, x.sin()) <= 1 && ulps(cos, x.cos()) <= 1, "x = {x:e}: {sin:e} {cos:e}");
     }
 }
 
