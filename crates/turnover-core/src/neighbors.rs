@@ -111,6 +111,7 @@ pub struct NeighborList {
     drift: f64,
     valid: bool,
     builds: u64,
+    carries: u64,
 }
 
 impl NeighborList {
@@ -126,6 +127,7 @@ impl NeighborList {
             drift: 0.0,
             valid: false,
             builds: 0,
+            carries: 0,
         }
     }
 
@@ -172,6 +174,61 @@ impl NeighborList {
     /// largest displacement of one Euler step); lets `ensure` skip its per-node test.
     pub fn note_moved(&mut self, bound: f64) {
         self.drift += bound;
+    }
+
+    /// Carry the list over to a new node set after divisions and removals, without a rebuild:
+    /// new node n takes the place (position, reference position, neighbours) of old node
+    /// `source[n]`; old nodes no new node comes from were removed. Node n then lists every new
+    /// node, other than its cell's, that comes from a neighbour of `source[n]` or from either node
+    /// of its cell, ascending. A daughter's nodes start where the mother's were, so the list is
+    /// valid under the same skin test as if they had been the mother's all along.
+    pub fn carry_over(&mut self, source: &[u32]) {
+        if !self.valid {
+            return;
+        }
+        let old_count = self.node_count();
+        // children of each old node, in ascending new index
+        let mut child_start = vec![0usize; old_count + 1];
+        for &o in source {
+            child_start[o as usize + 1] += 1;
+        }
+        for o in 0..old_count {
+            child_start[o + 1] += child_start[o];
+        }
+        let mut fill = child_start.clone();
+        let mut children = vec![0u32; source.len()];
+        for (n, &o) in source.iter().enumerate() {
+            children[fill[o as usize]] = n as u32;
+            fill[o as usize] += 1;
+        }
+        let children_of = |o: usize| &children[child_start[o]..child_start[o + 1]];
+        let mut start = Vec::with_capacity(source.len() + 1);
+        let mut list = Vec::with_capacity(self.list.len() + 8 * (source.len().saturating_sub(old_count) + 1));
+        start.push(0);
+        for (n, &o) in source.iter().enumerate() {
+            let o = o as usize;
+            let first = list.len();
+            let cell = n / 2;
+            // the mother's other node is not in its list (same cell) but is a daughter's neighbour
+            for &from in self.of(o).iter().chain(&[(o & !1) as u32, (o | 1) as u32]) {
+                list.extend(children_of(from as usize).iter().filter(|&&m| m as usize / 2 != cell));
+            }
+            list[first..].sort_unstable();
+            start.push(list.len());
+        }
+        self.owner.clear();
+        for n in 0..source.len() {
+            self.owner.extend(std::iter::repeat_n(n as u32, start[n + 1] - start[n]));
+        }
+        self.reference = source.iter().map(|&o| self.reference[o as usize]).collect();
+        self.start = start;
+        self.list = list;
+        self.carries += 1;
+    }
+
+    /// How many times the list was carried over a division or removal instead of rebuilt.
+    pub fn carries(&self) -> u64 {
+        self.carries
     }
 
     /// Rebuild if needed; returns whether it rebuilt. Whether and when the list is rebuilt never

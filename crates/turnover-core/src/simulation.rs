@@ -177,6 +177,11 @@ impl Simulation {
         self.work.neighbors.builds()
     }
 
+    /// Neighbour lists carried over a division or removal instead of rebuilt (a diagnostic).
+    pub fn neighbor_carries(&self) -> u64 {
+        self.work.neighbors.carries()
+    }
+
     pub fn time(&self) -> f64 {
         self.time_at(self.step)
     }
@@ -317,14 +322,14 @@ impl Simulation {
         // the largest per-cell bound of this step's node displacements (NaN propagates)
         let moved = self.work.displacement.iter().fold(0.0, |m: f64, &x| if x > m || x.is_nan() { x } else { m });
         self.work.neighbors.note_moved(moved);
-        let changed = if self.config.model.lifecycle { self.lifecycle() } else { false };
+        let changed = if self.config.model.lifecycle { self.lifecycle() } else { None };
         if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && self.time_at(self.step + 1) >= 0.0
         {
             self.relabel_all();
         }
         self.step += 1;
-        if changed {
-            self.work.neighbors.invalidate();
+        if let Some(source) = changed {
+            self.work.neighbors.carry_over(&source);
             let limit = self.config.run.max_cells;
             if self.cells.len() as u64 > limit {
                 return Err(SimulationError(format!(
@@ -379,9 +384,9 @@ impl Simulation {
         Ok(())
     }
 
-    /// Growth, death, division and removal at the end of a step; true if cells were added or
-    /// removed.
-    fn lifecycle(&mut self) -> bool {
+    /// Growth, death, division and removal at the end of a step; if cells were added or removed,
+    /// the node each new node comes from.
+    fn lifecycle(&mut self) -> Option<Vec<u32>> {
         let m = &self.config.model;
         let dt = self.config.dt;
         let t_next = self.time_at(self.step + 1);
@@ -404,22 +409,34 @@ impl Simulation {
                     }
                 }
             });
-        let mut changed = false;
-        for i in 0..self.cells.len() {
+        let n0 = self.cells.len();
+        let mut mothers = Vec::new();
+        for i in 0..n0 {
             if self.cells.alive[i] && self.cells.growth_progress[i] >= 1.0 {
                 self.divide(i, t_next);
-                changed = true;
+                mothers.push(i);
             }
         }
         let limit = self.config.model.degradation_time - 0.5 * dt;
         let c = &self.cells;
         let expired = |i: usize| !c.alive[i] && t_next - c.death_time[i] >= limit;
-        if (0..c.len()).any(expired) {
-            let keep: Vec<bool> = (0..c.len()).map(|i| !expired(i)).collect();
-            self.cells.retain(&keep);
-            changed = true;
+        let keep: Option<Vec<bool>> = (0..c.len()).any(expired).then(|| (0..c.len()).map(|i| !expired(i)).collect());
+        if mothers.is_empty() && keep.is_none() {
+            return None;
         }
-        changed
+        // the node each node of the new population comes from (NeighborList::carry_over):
+        // daughter P of mother i has both nodes at the mother's node P (2i), daughter N at 2i + 1
+        let mut source: Vec<u32> = (0..2 * n0 as u32).collect();
+        for &i in &mothers {
+            source[2 * i + 1] = 2 * i as u32;
+        }
+        source.extend(mothers.iter().flat_map(|&i| [2 * i as u32 + 1; 2]));
+        if let Some(keep) = keep {
+            self.cells.retain(&keep);
+            let mut k = keep.iter().flat_map(|&x| [x, x]);
+            source.retain(|_| k.next().unwrap());
+        }
+        Some(source)
     }
 
     /// Division at g >= 1 (spec 5): two daughters at the mother's node positions, b = 0,

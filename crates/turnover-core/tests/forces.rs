@@ -156,3 +156,31 @@ fn every_kernel_path_gives_the_same_bits() {
         assert!(c_portable.alive.iter().any(|a| !a), "{kind:?}: the run should have dead cells");
     }
 }
+
+/// Divisions and removals carry the neighbour list over instead of rebuilding it
+/// (`NeighborList::carry_over`); the forces must still include every contact: a growing,
+/// dying population checked against the all-pairs reference.
+#[test]
+fn forces_stay_exact_while_lists_are_carried_over_divisions_and_removals() {
+    let mut cfg = config(GeometryKind::Periodic2d, 10.0, &[2.0]);
+    cfg.model.growth_rate = 1.0;
+    cfg.model.death_rate = 0.2;
+    cfg.model.degradation_time = 1.0;
+    let cfg = cfg.resolve().unwrap();
+    let domain = Domain::from_geometry(&cfg.geometry);
+    let cells = random_cells(&domain, 60, 5, 0.0, 1);
+    let mut sim = Simulation::from_cells(cfg.clone(), 1, 0.0, cells).unwrap();
+    let steps = (4.0 / cfg.dt) as u64;
+    for step in 0..steps {
+        if step % 97 == 0 {
+            let fast = sim.forces();
+            let (f_ref, _) = reference_forces(&cfg, sim.cells(), sim.time());
+            let fast_nodes: Vec<_> = fast.node_forces.iter().flatten().copied().collect();
+            let scale = f_ref.iter().map(|v| norm(*v)).fold(0.0, f64::max);
+            assert!(max_abs_diff(&fast_nodes, &f_ref) <= 1e-12 * scale.max(1.0), "step {step}");
+        }
+        sim.advance(1).unwrap();
+    }
+    assert!(sim.neighbor_carries() > 20, "divisions and removals happened: {}", sim.neighbor_carries());
+    assert!(sim.cells().len() > 80, "the population grew: {}", sim.cells().len());
+}
