@@ -15,29 +15,51 @@ pub fn growth_regulation(force: f64, stall_force: f64, steepness: f64) -> f64 {
     0.5 * (1.0 - libm::erf(steepness * (force / stall_force - 1.0)))
 }
 
-/// S(E, g) = (e^{-E g} - e^{-E}) / (1 - e^{-E}) for g = g_deg in [0, 1], spec 6.2: the paper's
-/// Eq. (3) prints the denominator 1 + e^{-E}, which does not reach 0 at g = 1 (erratum).
-/// Limits: S(0, g) = 1 - g; E = -inf: 1 for g < 1; E = +inf: 0 from the moment of death
-/// (g = 0 included: "instant loss of all structure at death", paper l.141).
+/// S(E, g) = (e^{-E g} - e^{-E}) / (1 - e^{-E}) for g = g_deg in [0, 1], docs/model.md
+/// (Degradation): the paper's Eq. (3) prints the denominator 1 + e^{-E}, which does not reach 0
+/// at g = 1 (erratum). Limits: S(0, g) = 1 - g; E = -inf: 1 for g < 1; E = +inf: 0 from the
+/// moment of death (g = 0 included: "instant loss of all structure at death", paper l.141).
 pub fn degradation_scale(e: f64, g: f64) -> f64 {
-    if e == f64::INFINITY {
-        return 0.0;
+    Degradation::new(e).scale(g)
+}
+
+/// S(E, .) of one degradation factor E, with what does not depend on g computed once (the
+/// step evaluates it for every dead cell).
+#[derive(Clone, Copy, Debug)]
+pub struct Degradation {
+    e: f64,
+    /// e^E - 1, the denominator of the form used for |E| < 700.
+    denominator: f64,
+}
+
+impl Degradation {
+    pub fn new(e: f64) -> Self {
+        Degradation { e, denominator: e.exp_m1() }
     }
-    if g <= 0.0 {
-        return 1.0;
-    }
-    if g >= 1.0 {
-        return 0.0;
-    }
-    if e == f64::NEG_INFINITY {
-        1.0
-    } else if e.abs() < 1e-8 {
-        1.0 - g
-    } else if e < 700.0 {
-        // (e^{E(1-g)} - 1) / (e^E - 1): the same formula, free of cancellation for small |E|
-        (e * (1.0 - g)).exp_m1() / e.exp_m1()
-    } else {
-        ((-e * g).exp() - (-e).exp()) / -(-e).exp_m1()
+
+    /// S(E, g).
+    #[inline]
+    pub fn scale(&self, g: f64) -> f64 {
+        let e = self.e;
+        if e == f64::INFINITY {
+            return 0.0;
+        }
+        if g <= 0.0 {
+            return 1.0;
+        }
+        if g >= 1.0 {
+            return 0.0;
+        }
+        if e == f64::NEG_INFINITY {
+            1.0
+        } else if e.abs() < 1e-8 {
+            1.0 - g
+        } else if e < 700.0 {
+            // (e^{E(1-g)} - 1) / (e^E - 1): the same formula, free of cancellation for small |E|
+            (e * (1.0 - g)).exp_m1() / self.denominator
+        } else {
+            ((-e * g).exp() - (-e).exp()) / -(-e).exp_m1()
+        }
     }
 }
 

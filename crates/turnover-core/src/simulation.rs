@@ -9,7 +9,7 @@ use crate::domain::{Domain, Vec2};
 use crate::error::{ConfigError, SimulationError};
 use crate::forces::{self, ContactContext, ContactFactors, KernelPath};
 use crate::integrate::{self, Mobility, StepInput};
-use crate::lifecycle::{degradation_scale, growth_regulation, node_weight};
+use crate::lifecycle::{growth_regulation, node_weight, Degradation};
 use rayon::prelude::*;
 
 use crate::neighbors::NeighborList;
@@ -35,6 +35,7 @@ pub struct Simulation {
     config: Config,
     domain: Domain,
     mobility: Mobility,
+    degradation: Degradations,
     seed: u64,
     /// Time at step 0; t = origin + step dt.
     origin: f64,
@@ -114,6 +115,7 @@ impl Simulation {
         Ok(Simulation {
             domain: Domain::from_geometry(&config.geometry),
             mobility: Mobility::new(&config.model),
+            degradation: Degradations::of(&config),
             seed,
             origin,
             step: 0,
@@ -237,7 +239,7 @@ impl Simulation {
     /// S_i of every cell at the current time (1 while alive).
     pub fn degradation_scales(&self) -> Vec<f64> {
         let t = self.time();
-        (0..self.cells.len()).map(|i| scale_at(&self.config, &self.cells, i, t)).collect()
+        (0..self.cells.len()).map(|i| scale_at(&self.config, &self.degradation, &self.cells, i, t)).collect()
     }
 
     /// Forces of the current state into the work buffers: per cell (parallel) e_i, the node
@@ -246,7 +248,7 @@ impl Simulation {
         let t = self.time();
         let n = self.cells.len();
         let one_d = self.domain.is_1d();
-        let (cfg, cells, w) = (&self.config, &self.cells, &mut self.work);
+        let (cfg, degradation, cells, w) = (&self.config, &self.degradation, &self.cells, &mut self.work);
         let m = &cfg.model;
         let k_int = m.internal_hardness_factor * m.hertz_stiffness;
         w.axis.resize(n, [0.0, 0.0]);
@@ -272,7 +274,7 @@ impl Simulation {
                     nodes[2 * k] = [c[0] + h * e[0], c[1] + h * e[1]];
                     nodes[2 * k + 1] = [c[0] - h * e[0], c[1] - h * e[1]];
                     weight[k] = node_weight(cells.growth_progress[i], m.node_weight_at_birth);
-                    scale[k] = scale_at(cfg, cells, i, t);
+                    scale[k] = scale_at(cfg, degradation, cells, i, t);
                     product[2 * k] = weight[k] * scale[k];
                     product[2 * k + 1] = product[2 * k];
                     let rest = 2.0 * m.node_radius * cells.growth_progress[i];
@@ -639,18 +641,34 @@ impl Simulation {
     }
 }
 
+/// S(E, .) of each clone (by index) and of the equilibration's E.
+#[derive(Clone, Debug)]
+struct Degradations {
+    clone: Vec<Degradation>,
+    equilibration: Degradation,
+}
+
+impl Degradations {
+    fn of(cfg: &Config) -> Self {
+        Degradations {
+            clone: cfg.clones.iter().map(|c| Degradation::new(c.degradation_factor)).collect(),
+            equilibration: Degradation::new(cfg.init.equilibration_degradation_factor),
+        }
+    }
+}
+
 /// S_i at time t (1 while alive); under protocol "relabel" every cell has E =
 /// init.equilibration_degradation_factor during t < 0.
-fn scale_at(cfg: &Config, cells: &Cells, i: usize, t: f64) -> f64 {
+fn scale_at(cfg: &Config, degradation: &Degradations, cells: &Cells, i: usize, t: f64) -> f64 {
     if cells.alive[i] {
         return 1.0;
     }
-    let e = if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 {
-        cfg.init.equilibration_degradation_factor
+    let d = if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 {
+        &degradation.equilibration
     } else {
-        cfg.clones[cells.clone[i] as usize].degradation_factor
+        &degradation.clone[cells.clone[i] as usize]
     };
-    degradation_scale(e, (t - cells.death_time[i]) / cfg.model.degradation_time)
+    d.scale((t - cells.death_time[i]) / cfg.model.degradation_time)
 }
 
 fn build_pool(threads: usize) -> Result<rayon::ThreadPool, ConfigError> {
