@@ -168,6 +168,32 @@ def test_figures_reports_what_a_partial_study_cannot_support(tiny_demo, tmp_path
     assert {s["item"] for s in record["skipped"]} >= {"fig4-confinement-fitness.png"}
 
 
+def test_figures_refuse_a_full_folder_and_overwrite_removes_the_earlier_figures(
+    tiny_demo, tmp_path
+):
+    """Issue 17, item 3: a 2D-only call into the folder of a 2D + disk call must not leave the
+    disk's figures and tables beside the new ones, nor a figures.json that omits them."""
+    out, _, _ = tiny_demo
+    folder = tmp_path / "f"
+    shutil.copytree(out / "figures", folder)
+    (folder / "notes.txt").write_text("mine")
+    before = {p.name: p.read_bytes() for p in folder.iterdir()}
+    assert {"pairs-disk.csv", "fig5-disk-structure.png"} <= before.keys()
+    args = ["figures", str(out / "periodic-2d"), "--out", str(folder), "--pid-permutations", "5"]
+    refused = CliRunner().invoke(main, args)
+    assert refused.exit_code == 1
+    assert "exists and is not empty; pass --overwrite" in refused.output
+    assert {p.name: p.read_bytes() for p in folder.iterdir()} == before
+    replaced = CliRunner().invoke(main, [*args, "--overwrite"])
+    assert replaced.exit_code == 0, replaced.output
+    record = json.loads((folder / "figures.json").read_text())
+    listed = {Path(w["file"]).name for w in record["written"]}
+    present = {p.name for p in folder.iterdir()}
+    assert present == listed | {"figures.json", "notes.txt"}
+    assert not any("disk" in name for name in present)
+    assert (folder / "notes.txt").read_text() == "mine"  # not a file of turnover figures
+
+
 def test_figures_of_a_directory_that_is_no_study(tmp_path):
     result = CliRunner().invoke(main, ["figures", str(tmp_path), "--out", str(tmp_path / "f")])
     assert result.exit_code == 1

@@ -8,7 +8,7 @@
                    [--resume] [--quiet]
     turnover demo --out DIR [--study FILE]... [--scale S] [--workers N] [--overwrite]
     turnover figures STUDY_DIR... --out DIR [--select KEY=VALUE]... [--pid-permutations N]
-                     [--pid-times N]
+                     [--pid-times N] [--overwrite]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
 read) print one line and exit with status 1, without a traceback; Ctrl-C exits with 130.
@@ -393,7 +393,8 @@ def demo(
             dirs.append(target)
         simulated = time.perf_counter() - began
         click.echo("analysing and drawing the figures")
-        report = make_figures(dirs, out / "figures", progress=None)
+        # the demo's own figure folder: each rerun redraws it
+        report = make_figures(dirs, out / "figures", progress=None, overwrite=True)
     _print_report(report)
     click.echo(
         f"demo wall time {time.perf_counter() - began:.0f} s ({simulated:.0f} s of studies). "
@@ -441,6 +442,11 @@ def demo(
     help="For a study with sweep axes: the value of a swept parameter to show, e.g. "
     "--select dt=0.002 (repeatable, one per axis).",
 )
+@click.option(
+    "--overwrite",
+    is_flag=True,
+    help="Replace the figures in a non-empty DIR (the files its figures.json lists are removed).",
+)
 def figures(
     studies: tuple[Path, ...],
     out: Path,
@@ -448,6 +454,7 @@ def figures(
     pid_times: int,
     pid_samples: str,
     select: tuple[str, ...],
+    overwrite: bool,
 ) -> None:
     """Analyse the studies in STUDY_DIR... (one per geometry, from turnover sweep) and write
     the paper's figures into DIR, saying what was skipped and why.
@@ -482,6 +489,7 @@ def figures(
             pid_definition=pid_samples,
             select=chosen,
             progress=step,
+            overwrite=overwrite,
         )
     _print_report(report)
 

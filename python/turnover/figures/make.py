@@ -41,6 +41,8 @@ from turnover.study import StudyError
 
 __all__ = ["FigureReport", "make_figures"]
 
+#: What a call wrote and skipped, in the figure directory.
+RECORD_FILE = "figures.json"
 #: Fewer non-neutral pairs than this give no PID (a 2 x 2 x 2 table of 2 samples says nothing).
 MIN_PID_SAMPLES = 3
 
@@ -182,6 +184,7 @@ def make_figures(
     movie_frames: int = 200,
     select: Mapping[str, str] | None = None,
     progress: Callable[[str], None] | None = None,
+    overwrite: bool = False,
 ) -> FigureReport:
     """Analyse the studies and write every figure they support into `out`.
 
@@ -200,9 +203,23 @@ def make_figures(
         select: one value per sweep axis of the studies (``{"dt": "0.002"}``): the figures
             show those state points. A study that sweeps a parameter needs a value for it.
         progress: called with a short text before each step.
+        overwrite: replace the figures in a non-empty `out`: the files its figures.json
+            lists are removed first (after the studies have loaded), so that no figure of an
+            earlier call survives that this one does not write. Without it a non-empty `out`
+            is refused.
+
+    Raises `StudyError` for a study directory that cannot be read or a non-empty `out`
+    without `overwrite`.
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    if out.exists() and not out.is_dir():
+        raise StudyError(f"{out}: exists and is not a directory")
+    if not overwrite and out.is_dir() and any(out.iterdir()):
+        raise StudyError(
+            f"{out}: exists and is not empty; pass --overwrite (overwrite=True) to replace the "
+            f"figures in it (the files its {RECORD_FILE} lists are removed), or choose a new "
+            "directory"
+        )
     report = FigureReport(out)
     say = progress or (lambda _: None)
     by_geometry: dict[str, _Study] = {}
@@ -214,6 +231,8 @@ def make_figures(
             continue
         by_geometry[study.geometry] = study
     ordered = [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_earlier_figures(out)
 
     def write(name: str, make: Callable[[], Path | None]) -> None:
         say(name)
@@ -441,8 +460,28 @@ def make_figures(
         "studies": {s.geometry: str(s.path) for s in ordered},
         **report.as_dict(),
     }
-    atomic_write(out / "figures.json", json.dumps(record, indent=2).encode())
+    atomic_write(out / RECORD_FILE, json.dumps(record, indent=2).encode())
     return report
+
+
+def _remove_earlier_figures(out: Path) -> None:
+    """Remove what an earlier `make_figures` wrote into `out`: the files its figures.json
+    lists, by name (the folder may have been moved since), and figures.json last. Files it
+    did not write stay."""
+    record_path = out / RECORD_FILE
+    try:
+        record = json.loads(record_path.read_text(encoding="utf-8"))
+        listed = [Path(w["file"]) for w in record["written"]]
+    except FileNotFoundError:
+        return
+    except (OSError, ValueError, KeyError, TypeError) as e:
+        raise StudyError(
+            f"{record_path}: cannot be read ({e}), so the figures it lists cannot be removed; "
+            "remove the directory or choose a new one"
+        ) from None
+    for path in listed:
+        (out / path.name).unlink(missing_ok=True)
+    record_path.unlink()
 
 
 class _Skip(Exception):
