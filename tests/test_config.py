@@ -184,7 +184,9 @@ def test_messages_round_derived_numbers_say_a_number_and_suggest_the_close_key()
         Config(clones=two_clones(), model={"growth_rate": "fast"})
     with pytest.raises(ConfigError) as e:
         Config(clones=two_clones(), model={"growth_rat": 0.2})
-    assert str(e.value) == "model.growth_rat: unknown field `growth_rat`: did you mean `growth_rate`?"
+    assert str(e.value) == (
+        "model.growth_rat: unknown field `growth_rat`: did you mean `growth_rate`?"
+    )
 
 
 @pytest.mark.parametrize(
