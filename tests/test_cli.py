@@ -283,6 +283,24 @@ def test_run_writes_a_run_directory(cli_run):
     )
 
 
+def test_resume_of_a_missing_directory_says_it_starts_a_new_run(cli_run):
+    """Issue 17, item 7: a mistyped DIR with --resume must not start a whole run unnoticed."""
+    root, out, _ = cli_run
+    typo = root / "rnu"
+    args = ["run", str(root / "tiny.toml"), "--out", str(typo), "--resume", "--quiet"]
+    args += ["--final-time", "-9"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    assert result.stderr == f"nothing to resume in {typo} (no such directory): starting a new run\n"
+    assert json.loads((typo / "status.json").read_text())["state"] == "finished"
+    # a directory with a run to resume: no such line
+    resumed = CliRunner().invoke(
+        main, ["run", str(root / "tiny.toml"), "--out", str(out), "--resume"]
+    )
+    assert resumed.exit_code == 0, resumed.output
+    assert "nothing to resume" not in resumed.output
+
+
 def test_info_describes_the_run_directory(cli_run):
     _, out, _ = cli_run
     result = CliRunner().invoke(main, ["info", str(out)])

@@ -81,11 +81,16 @@ def run_command(
     Observes every observe.every time units (from the random fill at t = -T_eq), writes GSD
     snapshots every observe.snapshot_every (if > 0) and a checkpoint every
     observe.checkpoint_every. A killed run continues with --resume; its files then hold the
-    same values as an uninterrupted run's.
+    same values as an uninterrupted run's. --resume on a missing or empty DIR says so and
+    starts a new run (a batch script may always pass --resume).
     """
-    from turnover.runner import describe, run
+    from turnover.runner import STATUS_FILE, describe, run
 
     began = time.perf_counter()
+    if resume and not (out / STATUS_FILE).exists() and not (out.is_dir() and any(out.iterdir())):
+        # said even with --quiet: a mistyped DIR would otherwise cost a whole run unnoticed
+        what = "no such directory" if not out.exists() else "the directory is empty"
+        click.echo(f"nothing to resume in {out} ({what}): starting a new run", err=True)
     with _one_line_errors(out):
         run(
             config_path,
