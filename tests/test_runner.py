@@ -314,6 +314,48 @@ def test_concurrent_resume_is_refused(tmp_path, reference):
     assert os.path.exists(out / "checkpoint.ckpt")
 
 
+#: Resumes the run directory argv[1] with the first chunk of steps held back by 60 s.
+SLOW_RESUME = """\
+import sys, time
+import turnover
+from turnover import runner
+advance = runner._Job.advance
+def slow(self, steps, update):
+    time.sleep(60)
+    advance(self, steps, update)
+runner._Job.advance = slow
+turnover.run(None, sys.argv[1], resume=True, final_time=12.0, progress=False)
+"""
+
+
+def test_a_resumed_run_is_marked_in_use_before_its_first_step(tmp_path, reference):
+    """Issue 17, item 4: status.json names the resuming process at once, so a second
+    --resume of the same directory is refused while the first has not yet checkpointed."""
+    out = tmp_path / "run"
+    shutil.copytree(reference, out)
+    before = json.loads((out / "status.json").read_text())
+    (out / "status.json").write_text(json.dumps({**before, "state": "interrupted", "pid": -1}))
+    child = subprocess.Popen([sys.executable, "-c", SLOW_RESUME, str(out)])
+    try:
+        deadline = time.monotonic() + 30
+        status = {}
+        while time.monotonic() < deadline and child.poll() is None:
+            status = json.loads((out / "status.json").read_text())
+            if status["pid"] == child.pid:
+                break
+            time.sleep(0.02)
+        assert status["pid"] == child.pid, "the resumed run never marked the directory"
+        assert status["state"] == "running"
+        assert status["step"] == before["step"]  # no step taken yet
+        with pytest.raises(
+            RunDirectoryError, match=f"in use by a running turnover process \\(pid {child.pid}\\)"
+        ):
+            turnover.run(None, out, resume=True, final_time=12.0)
+    finally:
+        child.kill()
+        child.wait()
+
+
 def test_a_blow_up_saves_the_failing_state_and_says_where(tmp_path):
     import turnover
     from turnover import SimulationError

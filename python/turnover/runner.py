@@ -291,6 +291,8 @@ class _Job:
                 self.observe()
                 self.snapshot()
                 self.checkpoint()
+            else:  # in use from now on, not from its first checkpoint: a second --resume is refused
+                self.write_status("running")
             with self.progress_bar(progress) as update:
                 while self.steps_to(self.final_time) > 0:
                     t_obs = self.next_grid_time(self.every)
