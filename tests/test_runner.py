@@ -285,6 +285,47 @@ def test_sigkill_then_resume_gives_the_files_of_an_uninterrupted_run(
     assert_runs_equal(reference, out)
 
 
+@pytest.mark.parametrize(("signum", "code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
+def test_sigterm_and_sigint_checkpoint_mark_interrupted_and_say_how_to_continue(
+    tmp_path, tiny_toml, reference, signum, code
+):
+    """Issue 17, item 5: a real process gets the signal (Slurm's time limit sends SIGTERM):
+    it finishes its chunk, writes a checkpoint of the state it reached, marks the run
+    interrupted, says how to continue and exits 128 + the signal's number."""
+    out = tmp_path / "run"
+    args = [sys.executable, "-m", "turnover", "run", str(tiny_toml), "--out", str(out)]
+    process = subprocess.Popen(
+        [*args, "--quiet", "--final-time", "1000"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and process.poll() is None:
+        try:
+            if json.loads((out / "status.json").read_text())["time"] >= -6.0:
+                break
+        except (FileNotFoundError, json.JSONDecodeError, TypeError):
+            pass
+        time.sleep(0.005)
+    assert process.poll() is None, "the run ended before it got the signal"
+    process.send_signal(signum)
+    _, stderr = process.communicate(timeout=60)
+    assert process.returncode == code, stderr
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "interrupted"
+    assert status["stopped_by"] == signal.Signals(signum).name
+    assert -6.0 <= status["time"] < 10.0
+    sim = turnover.Simulation.load_checkpoint(out / "checkpoint.ckpt")
+    assert sim.step == status["step"]  # the checkpoint of the state the run reached
+    assert read_observables(out / "observables.nc").step.values[-1] <= sim.step
+    assert f"stopped by {signal.Signals(signum).name} at t = " in stderr
+    assert f"continue with: turnover run {tiny_toml} --out {out} --resume" in stderr
+    assert "Traceback" not in stderr
+    turnover.run(None, out, resume=True, final_time=10.0, progress=False)
+    assert_runs_equal(reference, out)
+
+
 @pytest.mark.slow
 def test_sigkill_at_twenty_random_moments(tmp_path, tiny_toml, reference):
     rng = random.Random(3)

@@ -596,6 +596,39 @@ def test_resume_after_the_driver_is_killed(kill_toml, kill_reference, tmp_path):
     assert resumed, "no run was interrupted and continued"
 
 
+def test_sigterm_to_the_driver_checkpoints_the_running_runs_and_exits_143(kill_toml, tmp_path):
+    """Issue 17, item 5: the driver on a local cluster gets SIGTERM mid-study; the running
+    run checkpoints and is marked interrupted, no run is failed, the driver says how to
+    continue and exits 143; the resumed study computes every run to its end once."""
+    out = tmp_path / "study"
+    driver = subprocess.Popen(
+        [*_sweep_command(str(kill_toml), "--out", str(out), "--workers", "1")],
+        start_new_session=True,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        running = wait_until_mid_study(out, driver)
+        driver.send_signal(signal.SIGTERM)
+        _, stderr = driver.communicate(timeout=120)
+    finally:
+        _kill_group(driver)
+    assert driver.returncode == 143, stderr
+    assert "stopped by SIGTERM" in stderr
+    assert f"continue with: turnover sweep {kill_toml} --out {out} --resume" in stderr
+    states = {run_id: e["state"] for run_id, e in read_index(out)["runs"].items()}
+    assert states[running["run"]] == "interrupted"
+    assert "failed" not in states.values()
+    status = _status(out / "runs" / running["run"])
+    assert status["state"] == "interrupted"
+    assert status["stopped_by"] == "stop_when"
+    result = sweep(kill_toml, out, resume=True, scheduler="synchronous", progress=False)
+    assert result.failed == {}
+    assert result.finished == 6
+    assert not (out / "stop").exists()
+    assert_each_run_computed_once(out)
+
+
 @pytest.mark.slow
 def test_twenty_random_driver_kills_lose_and_duplicate_nothing(kill_toml, kill_reference, tmp_path):
     """SIGKILL the sweep driver at 20 random moments (each time resuming the same directory),

@@ -11,12 +11,14 @@
                      [--pid-times N] [--overwrite]
 
 Errors in the input (a bad config, an existing output directory, a checkpoint that cannot be
-read) print one line and exit with status 1, without a traceback; Ctrl-C exits with 130.
+read) print one line and exit with status 1, without a traceback. Ctrl-C (SIGINT) and SIGTERM
+stop a run or sweep after the current chunk, with a checkpoint, and exit with 130 and 143.
 """
 
 from __future__ import annotations
 
 import shutil
+import signal
 import time
 from importlib import resources
 from pathlib import Path
@@ -41,9 +43,9 @@ def main() -> None:
     turnover sweep STUDY.toml --out DIR       every realisation of a study, on Dask
     turnover figures STUDY_DIR... --out DIR   the paper's figures from saved studies
 
-    Errors in the input print one line and exit with status 1; Ctrl-C exits with 130 and
-    leaves DIR resumable with --resume. Documentation: bash scripts/docs.sh
-    (docs/_build/html).
+    Errors in the input print one line and exit with status 1; Ctrl-C and SIGTERM write a
+    checkpoint, exit with 130 and 143 and leave DIR resumable with --resume. Documentation:
+    bash scripts/docs.sh (docs/_build/html).
     """
 
 
@@ -91,7 +93,9 @@ def run_command(
         # said even with --quiet: a mistyped DIR would otherwise cost a whole run unnoticed
         what = "no such directory" if not out.exists() else "the directory is empty"
         click.echo(f"nothing to resume in {out} ({what}): starting a new run", err=True)
-    with _one_line_errors(out):
+    with _one_line_errors(
+        out, hint=f"continue with: turnover run {config_path} --out {out} --resume"
+    ):
         run(
             config_path,
             out,
@@ -294,8 +298,12 @@ class _one_line_errors:
         if kind is None or issubclass(kind, click.exceptions.Exit):
             return False
         if issubclass(kind, KeyboardInterrupt):
-            click.echo(f"interrupted; {self.hint}", err=True)
-            raise SystemExit(130)
+            # a graceful stop says where it stopped; the exit status is 128 + the signal's
+            # number, as for a process the signal killed (130 Ctrl-C, 143 SIGTERM)
+            signum = getattr(error, "signum", None) or signal.SIGINT
+            what = str(error) if str(error) else "interrupted"
+            click.echo(f"{what}; {self.hint}", err=True)
+            raise SystemExit(128 + signum)
         if issubclass(kind, (ConfigError, CheckpointError, SimulationError, OSError)):
             raise click.ClickException(str(error)) from None
         if issubclass(kind, Exception):

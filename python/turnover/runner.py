@@ -27,10 +27,12 @@ import contextlib
 import json
 import math
 import os
+import signal
 import socket
+import threading
 import time as clock
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +80,20 @@ class PopulationWarning(RuntimeWarning):
     """The population of a run died out (no alive cell left)."""
 
 
+class RunInterrupted(KeyboardInterrupt):
+    """A run stopped on request (SIGINT, SIGTERM or `run`'s ``stop_when``) after it wrote a
+    checkpoint of the state it reached and marked its directory interrupted; ``resume=True``
+    continues it. `signum` is the signal's number (None for ``stop_when``)."""
+
+    def __init__(self, message: str, signum: int | None) -> None:
+        super().__init__(message)
+        self.signum = signum
+
+
+#: The signals after which a run (in the main thread) checkpoints and stops.
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+
+
 class RunDirectoryError(ConfigError):
     """A run directory cannot be used as asked (exists, is not a run directory, holds a run
     of another config or seed, or lacks a file that resuming needs)."""
@@ -92,6 +108,7 @@ def run(
     overwrite: bool = False,
     final_time: float | None = None,
     progress: bool = True,
+    stop_when: Callable[[], bool] | None = None,
 ) -> Path:
     """Run one realization of `config` into the directory `out` and return its path.
 
@@ -110,6 +127,12 @@ def run(
     that last more than a few seconds. Raises `RunDirectoryError` (a `ConfigError`) for the
     refusals above, `ConfigError` for a bad config, `SimulationError` if the simulation blows
     up (the last checkpoint stays usable).
+
+    SIGINT (Ctrl-C) and SIGTERM (a batch system's time limit, `timeout`), when `run` is called
+    in the main thread, stop the run gracefully: it finishes the current chunk (about one time
+    unit), writes a checkpoint, marks the directory interrupted and raises `RunInterrupted`
+    (a `KeyboardInterrupt`); a second signal stops it at once. `stop_when`, polled after each
+    chunk, does the same from any thread (`turnover.sweep` uses it).
     """
     out = Path(out)
     if resume and overwrite:
@@ -129,7 +152,7 @@ def run(
         if (out / CHECKPOINT_FILE).exists():
             run_seed = _check_resumable(out, config, status, seed)
             job = _Job.resumed(out, config, status, run_seed, final_time)
-            job.execute(progress)
+            job.execute(progress, stop_when)
             return out
         # killed before its first checkpoint: nothing to keep, start it again
         if seed is None:
@@ -153,7 +176,7 @@ def run(
     out.mkdir(parents=True, exist_ok=True)
     _remove_run_files(out)
     job.start()
-    job.execute(progress)
+    job.execute(progress, stop_when)
     return out
 
 
@@ -195,6 +218,9 @@ class _Job:
         self.checkpoint_every = float(config.observe["checkpoint_every"])
         self.trajectory: trajectory.TrajectoryWriter | None = None
         self.extinct = False
+        # a stop asked for by a signal (its number) or by stop_when (0)
+        self.stop_signal: int | None = None
+        self.stop_when: Callable[[], bool] | None = None
 
     @classmethod
     def fresh(cls, out: Path, config: Config, seed: int | None, final_time: float | None) -> _Job:
@@ -277,10 +303,15 @@ class _Job:
 
     # --- the loop ------------------------------------------------------------------------
 
-    def execute(self, progress: bool) -> None:
-        engine = self.sim._engine
+    def execute(self, progress: bool, stop_when: Callable[[], bool] | None = None) -> None:
         if not self.fresh and self.steps_to(self.final_time) == 0 and self.finished_before():
             return
+        self.stop_when = stop_when
+        with self.stop_signals():
+            self.execute_loop(progress)
+
+    def execute_loop(self, progress: bool) -> None:
+        engine = self.sim._engine
         try:
             if self.snapshot_every > 0:
                 path = self.out / TRAJECTORY_FILE
@@ -295,6 +326,7 @@ class _Job:
                 self.write_status("running")
             with self.progress_bar(progress) as update:
                 while self.steps_to(self.final_time) > 0:
+                    self.stop_if_asked()
                     t_obs = self.next_grid_time(self.every)
                     t_snap = self.next_grid_time(self.snapshot_every)
                     t_ckpt = self.next_grid_time(self.checkpoint_every)
@@ -316,12 +348,49 @@ class _Job:
                 f"{e} The state at the failure is saved in {failure} "
                 "(turnover.Simulation.load_checkpoint); the last checkpoint stays resumable."
             ) from None
+        except _Stop:
+            self.checkpoint()
+            name = "stop_when" if not self.stop_signal else signal.Signals(self.stop_signal).name
+            self.write_status("interrupted", stopped_by=name)
+            raise RunInterrupted(
+                f"{self.out}: stopped by {name} at t = {self.sim.time:g}; checkpoint written",
+                self.stop_signal or None,
+            ) from None
         except KeyboardInterrupt:
             self.write_status("interrupted")
             raise
         finally:
             if self.trajectory is not None:
                 self.trajectory.close()
+
+    @contextlib.contextmanager
+    def stop_signals(self) -> Iterator[None]:
+        """In the main thread, SIGINT and SIGTERM ask the run to stop after the current chunk
+        (a second one raises KeyboardInterrupt at once); ignored signals stay ignored."""
+        if threading.current_thread() is not threading.main_thread():
+            yield
+            return
+
+        def ask_to_stop(signum: int, frame: Any) -> None:
+            if self.stop_signal is not None:
+                raise KeyboardInterrupt
+            self.stop_signal = signum
+
+        previous = {}
+        for signum in STOP_SIGNALS:
+            if signal.getsignal(signum) is not signal.SIG_IGN:
+                previous[signum] = signal.signal(signum, ask_to_stop)
+        try:
+            yield
+        finally:
+            for signum, handler in previous.items():
+                signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
+
+    def stop_if_asked(self) -> None:
+        if self.stop_signal is None and self.stop_when is not None and self.stop_when():
+            self.stop_signal = 0
+        if self.stop_signal is not None:
+            raise _Stop
 
     def finished_before(self) -> bool:
         status = _read_status(self.out)
@@ -351,6 +420,8 @@ class _Job:
             engine.advance(k)
             steps -= k
             update(2 * cells * k)
+            if steps > 0:
+                self.stop_if_asked()
 
     @contextlib.contextmanager
     def progress_bar(self, progress: bool) -> Iterator[Any]:
@@ -462,6 +533,10 @@ class _Job:
 
 
 _NEVER = 2**62
+
+
+class _Stop(Exception):
+    """Raised between chunks once a stop was asked for (`_Job.stop_if_asked`)."""
 
 
 def _effective_config(config: Config, seed: int, final_time: float | None) -> Config:
@@ -619,4 +694,4 @@ def describe(out: str | os.PathLike[str]) -> dict[str, Any]:
     return info
 
 
-__all__ = ["RunDirectoryError", "config_differences", "describe", "run"]
+__all__ = ["RunDirectoryError", "RunInterrupted", "config_differences", "describe", "run"]

@@ -37,6 +37,7 @@ import json
 import logging
 import os
 import resource
+import signal
 import socket
 import threading
 import time
@@ -82,6 +83,18 @@ CONNECT_TIMEOUT = 30
 #: (``run.final_time`` only later: the finished runs are then extended).
 RESUME_FREE_KEYS = frozenset({"threads"})
 EXTENSIBLE_KEY = "run.final_time"
+#: Created in the study directory by a driver that got SIGINT or SIGTERM: every task that sees
+#: it checkpoints its run after the current chunk and returns (removed when a sweep starts).
+STOP_FILE = "stop"
+
+
+class SweepInterrupted(KeyboardInterrupt):
+    """The sweep driver stopped on SIGINT or SIGTERM after its running runs checkpointed and
+    were marked interrupted; ``resume=True`` continues the study. `signum`: the signal."""
+
+    def __init__(self, message: str, signum: int) -> None:
+        super().__init__(message)
+        self.signum = signum
 
 
 @dataclasses.dataclass(frozen=True)
@@ -122,6 +135,11 @@ def sweep(
     Raises `StudyError` for a bad study file, or a directory that holds something else or
     another study, before any run starts. Runs that fail are reported in the result (and in
     index.json), not raised.
+
+    SIGINT or SIGTERM to the driver (in the main thread) stops the sweep gracefully: no run
+    starts any more, each running run writes a checkpoint after its current chunk and is
+    marked interrupted, index.json is written, and `SweepInterrupted` (a `KeyboardInterrupt`)
+    is raised. A second signal stops the driver at once.
     """
     began = time.perf_counter()
     if not isinstance(study, Study):
@@ -144,11 +162,12 @@ def sweep(
 
     with _driver_lock(out):
         index = _open_index(study, out, resume)
+        (out / STOP_FILE).unlink(missing_ok=True)
         runs = list(study.realisations())
         todo = _scan(study, out, runs, index)
         write_index(out, index)
         book = _Book(out, index, total=len(runs), skipped=len(runs) - len(todo))
-        with book.progress_bar(study.name, progress):
+        with book.progress_bar(study.name, progress), _stop_signals(out, book):
             try:
                 if todo and scheduler == "synchronous":
                     _run_synchronously(out, todo, book)
@@ -156,6 +175,13 @@ def sweep(
                     _run_on_dask(out, todo, book, scheduler, workers, retries)
             finally:
                 write_index(out, index)
+            if book.stop_signal is not None:
+                name = signal.Signals(book.stop_signal).name
+                stopped = sum(1 for e in index["runs"].values() if e["state"] == "interrupted")
+                raise SweepInterrupted(
+                    f"{out}: stopped by {name}; {stopped} runs checkpointed and marked interrupted",
+                    book.stop_signal,
+                )
     return SweepResult(
         out=out,
         total=len(runs),
@@ -177,10 +203,11 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
     and the peak resident memory of the worker process so far (``max_rss_mb``).
 
     A `SimulationError` or a refused run directory is returned as a failure (retrying cannot
-    help); any other exception propagates, so that Dask retries the task.
+    help); a run stopped by the driver's stop file (`STOP_FILE`) or a signal as "interrupted";
+    any other exception propagates, so that Dask retries the task.
     """
     from turnover.config import Config
-    from turnover.runner import run
+    from turnover.runner import RunInterrupted, run
 
     root = Path(out)
     path = root / run_dir
@@ -199,12 +226,27 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
         }
         lock.log({"event": "start", "time": now(), **attempt})
         _event({"run": run_id, "event": "start"})
+        stop_file = root / STOP_FILE
         try:
+            if stop_file.exists():  # the driver is stopping: start nothing
+                result = {"state": "not started", "error": "the sweep is stopping"}
+                lock.log({"event": "end", "time": now(), **result})
+                return result
             cfg = Config.from_toml_text(config, source=f"{run_id} config")
             final_time = float(cfg.run["final_time"])
-            run(cfg, path, seed, resume=True, final_time=final_time, progress=False)
+            run(
+                cfg,
+                path,
+                seed,
+                resume=True,
+                final_time=final_time,
+                progress=False,
+                stop_when=stop_file.exists,
+            )
         except (SimulationError, ConfigError) as e:
             result = {"state": "failed", "error": f"{type(e).__name__}: {e}"}
+        except RunInterrupted as e:
+            result = {"state": "interrupted", "error": str(e), "signum": e.signum}
         except BaseException as e:
             lock.log({"event": "end", "time": now(), "state": "error", "error": repr(e)})
             raise
@@ -535,6 +577,8 @@ class _Book:
         self.bar: tqdm | None = None
         self.saved = time.perf_counter()
         self.save_every = INDEX_EVERY
+        # the signal that asked the driver to stop
+        self.stop_signal: int | None = None
 
     @contextlib.contextmanager
     def progress_bar(self, name: str, progress: bool) -> Iterator[None]:
@@ -588,6 +632,12 @@ class _Book:
             entry.update(state="finished", sha256=result["sha256"], error=None)
             entry.update({k: result[k] for k in ("host", "wall_s", "max_rss_mb") if k in result})
             self.computed += bool(result.get("computed"))
+        elif result is not None and result.get("state") == "interrupted":
+            entry.update(state="interrupted", error=None)
+            if self.stop_signal is None:  # a signal the run got itself (synchronous)
+                self.stop_signal = result.get("signum") or signal.SIGINT
+        elif result is not None and result.get("state") == "not started":
+            pass  # the sweep stopped before the task began: the entry stays as it was
         else:
             message = error if result is None else str(result.get("error"))
             entry.update(state="failed", error=message)
@@ -605,8 +655,36 @@ class _Book:
             self.save_every = max(INDEX_EVERY, 20 * (self.saved - began))
 
 
+@contextlib.contextmanager
+def _stop_signals(out: Path, book: _Book) -> Iterator[None]:
+    """In the main thread, SIGINT and SIGTERM make the driver create the stop file (the
+    tasks then checkpoint and return) and stop once they have; a second one stops it at once.
+    A run in this process (synchronous) handles the signals itself while it runs."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def stop(signum: int, frame: Any) -> None:
+        if book.stop_signal is not None:
+            raise KeyboardInterrupt
+        book.stop_signal = signum
+        (out / STOP_FILE).touch()
+
+    previous = {}
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        if signal.getsignal(signum) is not signal.SIG_IGN:
+            previous[signum] = signal.signal(signum, stop)
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
+
+
 def _run_synchronously(out: Path, todo: list[Realisation], book: _Book) -> None:
     for r in todo:
+        if book.stop_signal is not None:
+            return
         book.started(r.id)
         try:
             result = run_task(**_task_arguments(out, r))
@@ -754,4 +832,4 @@ def _identity() -> dict[str, str]:
     return {"version": __version__, "commit": git_commit()}
 
 
-__all__ = ["SweepResult", "read_attempts", "run_task", "sweep"]
+__all__ = ["SweepInterrupted", "SweepResult", "read_attempts", "run_task", "sweep"]
