@@ -28,7 +28,7 @@ from turnover.cli import main
 from turnover.io.observables import read_observables
 from turnover.io.study_dir import read_index, sha256_file
 from turnover.study import realisation_seed
-from turnover.sweep import _FileLock, read_attempts, sweep
+from turnover.sweep import Estimate, _FileLock, read_attempts, sweep
 
 #: Two pairs x 2 realisations and two homeostasis runs in a 6 x 6 box, t = -2 to 3: about
 #: 0.3 s per run.
@@ -473,6 +473,34 @@ def test_a_study_resumed_with_a_later_final_time_extends_its_runs(tmp_path):
     assert (again.computed, again.skipped) == (0, 6)
     with pytest.raises(StudyError, match="would shorten it"):
         sweep(short, out, resume=True, scheduler="synchronous", progress=False)
+
+
+def test_the_remaining_time_follows_the_runs_progress_on_a_fake_clock():
+    """Issue 17, item 1: the estimate comes from the simulated time the runs have done,
+    weighted by their node counts, not from the count of finished runs. Three runs from
+    t = -100 to 200 (300 time units each); A and B have 1000 nodes, C 3000."""
+    now = 0.0
+    estimate = Estimate({r: (-100.0, 200.0) for r in "ABC"}, clock=lambda: now)
+    assert estimate.remaining() is None  # nothing measured yet
+    estimate.update("A", -100.0, 1000)  # the first report starts the clock
+    estimate.update("B", -100.0, 1000)
+    now = 30.0
+    estimate.update("A", 50.0, 1000)  # 150 of 300 time units
+    estimate.update("B", 50.0, 1000)
+    # done 2 x 1000 x 150 = 3e5 in 30 s; total 1000 x 300 x 2 + 1000 (mean, C unknown) x 300
+    assert estimate.remaining() == pytest.approx(30.0 * (9e5 - 3e5) / 3e5)
+    now = 60.0
+    estimate.finish("A")
+    estimate.finish("B")
+    estimate.update("C", -100.0, 3000)  # C is three times the work of A
+    # done 6e5 in 60 s; left C's 3000 x 300 = 9e5: 90 s, where counting runs (2 of 3
+    # finished in 60 s) would say 30 s
+    assert estimate.remaining() == pytest.approx(90.0)
+    now = 105.0
+    estimate.update("C", 50.0, 3000)
+    assert estimate.remaining() == pytest.approx(105.0 * 4.5e5 / 1.05e6)
+    estimate.finish("C")
+    assert estimate.remaining() == 0.0
 
 
 def test_the_command_line(tiny_toml, tmp_path, monkeypatch):

@@ -107,7 +107,7 @@ def run(
     resume: bool = False,
     overwrite: bool = False,
     final_time: float | None = None,
-    progress: bool = True,
+    progress: bool | Callable[[float, int], None] = True,
     stop_when: Callable[[], bool] | None = None,
 ) -> Path:
     """Run one realization of `config` into the directory `out` and return its path.
@@ -124,9 +124,10 @@ def run(
     count, ``run.seed`` and ``run.final_time`` may differ) and a `seed` that is not the run's.
 
     `progress` shows a progress bar (time reached, cells present, speed) on stderr for runs
-    that last more than a few seconds. Raises `RunDirectoryError` (a `ConfigError`) for the
-    refusals above, `ConfigError` for a bad config, `SimulationError` if the simulation blows
-    up (the last checkpoint stays usable).
+    that last more than a few seconds; a callable is called instead, after every chunk, with
+    the time reached and the cells present (`turnover.sweep` uses it). Raises
+    `RunDirectoryError` (a `ConfigError`) for the refusals above, `ConfigError` for a bad
+    config, `SimulationError` if the simulation blows up (the last checkpoint stays usable).
 
     SIGINT (Ctrl-C) and SIGTERM (a batch system's time limit, `timeout`), when `run` is called
     in the main thread, stop the run gracefully: it finishes the current chunk (about one time
@@ -303,14 +304,14 @@ class _Job:
 
     # --- the loop ------------------------------------------------------------------------
 
-    def execute(self, progress: bool, stop_when: Callable[[], bool] | None = None) -> None:
+    def execute(self, progress: Any, stop_when: Callable[[], bool] | None = None) -> None:
         if not self.fresh and self.steps_to(self.final_time) == 0 and self.finished_before():
             return
         self.stop_when = stop_when
         with self.stop_signals():
             self.execute_loop(progress)
 
-    def execute_loop(self, progress: bool) -> None:
+    def execute_loop(self, progress: Any) -> None:
         engine = self.sim._engine
         try:
             if self.snapshot_every > 0:
@@ -424,8 +425,11 @@ class _Job:
                 self.stop_if_asked()
 
     @contextlib.contextmanager
-    def progress_bar(self, progress: bool) -> Iterator[Any]:
+    def progress_bar(self, progress: Any) -> Iterator[Any]:
         engine = self.sim._engine
+        if callable(progress):
+            yield lambda done: progress(engine.time, engine.cell_count)
+            return
         start = engine.time
         began = clock.perf_counter()
         node_steps = 0

@@ -35,6 +35,7 @@ import fcntl
 import hashlib
 import json
 import logging
+import math
 import os
 import resource
 import signal
@@ -42,7 +43,7 @@ import socket
 import threading
 import time
 import warnings
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -75,6 +76,8 @@ DEFAULT_RETRIES = 2
 ALLOWED_FAILURES = 3
 #: Topic of the events (a run started) that tasks send to the driver's progress bar.
 EVENT_TOPIC = "turnover-sweep"
+#: Least seconds between two progress events of a task (time reached, nodes).
+PROGRESS_EVERY = 2.0
 #: Seconds between two polls of a held lock, and the least between two rewrites of index.json.
 LOCK_POLL = 0.5
 INDEX_EVERY = 2.0
@@ -167,6 +170,7 @@ def sweep(
         todo = _scan(study, out, runs, index)
         write_index(out, index)
         book = _Book(out, index, total=len(runs), skipped=len(runs) - len(todo))
+        book.estimate = Estimate({r.id: _span(r) for r in todo})
         with book.progress_bar(study.name, progress), _stop_signals(out, book):
             try:
                 if todo and scheduler == "synchronous":
@@ -227,6 +231,14 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
         lock.log({"event": "start", "time": now(), **attempt})
         _event({"run": run_id, "event": "start"})
         stop_file = root / STOP_FILE
+        told = -math.inf
+
+        def tell_progress(t: float, cells: int) -> None:
+            nonlocal told
+            if time.monotonic() - told >= PROGRESS_EVERY:
+                told = time.monotonic()
+                _event({"run": run_id, "event": "progress", "time": t, "nodes": 2 * cells})
+
         try:
             if stop_file.exists():  # the driver is stopping: start nothing
                 result = {"state": "not started", "error": "the sweep is stopping"}
@@ -240,7 +252,7 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
                 seed,
                 resume=True,
                 final_time=final_time,
-                progress=False,
+                progress=tell_progress,
                 stop_when=stop_file.exists,
             )
         except (SimulationError, ConfigError) as e:
@@ -268,13 +280,21 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
 
 
 def _event(message: dict[str, Any]) -> None:
-    """Tell the driver (progress bar) about a task; nothing outside a Dask worker."""
+    """Tell the driver (progress bar) about a task: through Dask's event log on a worker, to
+    `_local_events` in the driver's own process (synchronous), else nowhere."""
+    if _local_events is not None:
+        _local_events(message)
+        return
     try:
         from distributed import get_worker
 
         get_worker().log_event(EVENT_TOPIC, message)
     except (ImportError, ValueError):
         pass
+
+
+#: The driver's event handler while it runs tasks in its own process (synchronous).
+_local_events: Any = None
 
 
 class _FileLock:
@@ -561,6 +581,85 @@ def _task_arguments(out: Path, r: Realisation) -> dict[str, Any]:
     }
 
 
+def _span(r: Realisation) -> tuple[float, float]:
+    """The simulated times a run goes from and to: its fill at -T_eq, its final time."""
+    run = r.point.config.run
+    return -float(run["equilibration_time"]), float(run["final_time"])
+
+
+class Estimate:
+    """The sweep's remaining wall time from the runs' own progress, not from the count of
+    finished runs (which a bar refreshed every second takes for a run a second).
+
+    The work of a run is its simulated time span weighted by its node count (the cost of a
+    step is about proportional to the nodes): done = sum_r n_r (t_r - t0_r) over the span
+    total = sum_r n_r (t1_r - t0_r), with n_r the run's last reported node count (for a run
+    that has not reported yet, the mean of those that have). The remaining time is the wall
+    time since the first progress, times the work left over the work done in it.
+
+    `spans`: run id -> (t0, t1) of the runs to compute; `clock`: seconds (monotonic).
+    """
+
+    def __init__(
+        self, spans: dict[str, tuple[float, float]], clock: Callable[[], float] = time.monotonic
+    ) -> None:
+        self.spans = spans
+        self.clock = clock
+        self.reached: dict[str, float] = {}
+        self.nodes: dict[str, float] = {}
+        self.began: float | None = None
+        self.done_at_start = 0.0
+
+    def update(self, run_id: str, reached: float, nodes: int | None = None) -> None:
+        """A run reached simulated time `reached`, with `nodes` nodes."""
+        if run_id not in self.spans:
+            return
+        if self.began is None:
+            self.began = self.clock()
+            self.done_at_start = self.done()
+        self.reached[run_id] = reached
+        if nodes:
+            self.nodes[run_id] = float(nodes)
+
+    def finish(self, run_id: str) -> None:
+        if run_id in self.spans:
+            self.update(run_id, self.spans[run_id][1])
+
+    def _weight(self, run_id: str) -> float:
+        if run_id in self.nodes:
+            return self.nodes[run_id]
+        return sum(self.nodes.values()) / len(self.nodes) if self.nodes else 1.0
+
+    def done(self) -> float:
+        return sum(
+            self._weight(r) * (min(t, self.spans[r][1]) - self.spans[r][0])
+            for r, t in self.reached.items()
+        )
+
+    def total(self) -> float:
+        return sum(self._weight(r) * (t1 - t0) for r, (t0, t1) in self.spans.items())
+
+    def remaining(self) -> float | None:
+        """Seconds left, or None before any progress was measured."""
+        if self.began is None:
+            return None
+        done = self.done()
+        progress = done - self.done_at_start
+        elapsed = self.clock() - self.began
+        if progress <= 0 or elapsed <= 0:
+            return None
+        return elapsed * max(self.total() - done, 0.0) / progress
+
+
+def _duration(seconds: float | None) -> str:
+    """1:40, 2:03:00; '?' when unknown."""
+    if seconds is None or not math.isfinite(seconds):
+        return "?"
+    m, s = divmod(round(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h}:{m:02d}:{s:02d}" if h else f"{m}:{s:02d}"
+
+
 class _Book:
     """The driver's account of the runs: index entries, counts, the progress bar."""
 
@@ -579,6 +678,7 @@ class _Book:
         self.save_every = INDEX_EVERY
         # the signal that asked the driver to stop
         self.stop_signal: int | None = None
+        self.estimate = Estimate({})
 
     @contextlib.contextmanager
     def progress_bar(self, name: str, progress: bool) -> Iterator[None]:
@@ -592,7 +692,7 @@ class _Book:
             smoothing=0.1,
             mininterval=1.0,
             miniters=0,
-            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs{postfix} [{elapsed}<{remaining}]",
+            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} runs{postfix}",
         ) as bar:
             self.bar = bar
             self.refresh()
@@ -602,21 +702,33 @@ class _Book:
                 self.refresh()
                 self.bar = None
 
-    def refresh(self) -> None:
-        """Update the bar's counts; the bar redraws at most once a second."""
+    def refresh(self, advance: int = 0) -> None:
+        """Update the bar's counts (`advance`: runs finished now); the bar redraws at most
+        once a second."""
         if self.bar is not None and not self.bar.disable:
             with self.lock:
                 running, failed = len(self.running), len(self.failed)
-            self.bar.set_postfix_str(f"running {running}, failed {failed}", refresh=False)
-            self.bar.update(0)
+                left = self.estimate.remaining()
+            elapsed = _duration(self.bar.format_dict["elapsed"])
+            self.bar.set_postfix_str(
+                f"running {running}, failed {failed} [{elapsed} < {_duration(left)}]",
+                refresh=False,
+            )
+            self.bar.update(advance)
 
     def on_event(self, event: Any) -> None:
         """A task's message (from the scheduler's event log): it started a run."""
         message = event[1] if isinstance(event, tuple) else event
-        if isinstance(message, dict) and message.get("event") == "start":
-            with self.lock:
-                if message["run"] not in self.done:  # events may arrive after the result
-                    self.running.add(message["run"])
+        if not isinstance(message, dict):
+            return
+        with self.lock:
+            if message["run"] in self.done:  # events may arrive after the result
+                return
+            if message.get("event") == "start":
+                self.running.add(message["run"])
+            elif message.get("event") == "progress":
+                self.estimate.update(message["run"], message["time"], message.get("nodes"))
+        self.refresh()
 
     def started(self, run_id: str) -> None:
         with self.lock:
@@ -628,6 +740,8 @@ class _Book:
         with self.lock:
             self.running.discard(run_id)
             self.done.add(run_id)
+            if result is not None and result.get("state") == "finished":
+                self.estimate.finish(run_id)
         if result is not None and result.get("state") == "finished":
             entry.update(state="finished", sha256=result["sha256"], error=None)
             entry.update({k: result[k] for k in ("host", "wall_s", "max_rss_mb") if k in result})
@@ -643,9 +757,7 @@ class _Book:
             entry.update(state="failed", error=message)
             self.failed[run_id] = message
             log.info("%s failed: %s", run_id, message)
-        if self.bar is not None:
-            self.bar.update(1 if entry["state"] == "finished" else 0)
-        self.refresh()
+        self.refresh(advance=1 if entry["state"] == "finished" else 0)
         if time.perf_counter() - self.saved > self.save_every:
             began = time.perf_counter()
             write_index(self.out, self.index)
@@ -682,16 +794,21 @@ def _stop_signals(out: Path, book: _Book) -> Iterator[None]:
 
 
 def _run_synchronously(out: Path, todo: list[Realisation], book: _Book) -> None:
-    for r in todo:
-        if book.stop_signal is not None:
-            return
-        book.started(r.id)
-        try:
-            result = run_task(**_task_arguments(out, r))
-        except Exception as e:
-            book.record(r.id, None, f"{type(e).__name__}: {e}")
-        else:
-            book.record(r.id, result, None)
+    global _local_events
+    _local_events = book.on_event
+    try:
+        for r in todo:
+            if book.stop_signal is not None:
+                return
+            book.started(r.id)
+            try:
+                result = run_task(**_task_arguments(out, r))
+            except Exception as e:
+                book.record(r.id, None, f"{type(e).__name__}: {e}")
+            else:
+                book.record(r.id, result, None)
+    finally:
+        _local_events = None
 
 
 def _run_on_dask(
