@@ -407,6 +407,14 @@ mod avx2 {
             let wa = _mm256_set1_pd(weight[a]);
             let mut f = _mm_setzero_pd();
             for q in neighbors.of(a).chunks(4) {
+                if q.len() <= 2 {
+                    // one or two pairs left: cheaper in scalar code, with the same bits
+                    for &b in q {
+                        let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+                        f = _mm_add_pd(f, _mm_loadu_pd(p.as_ptr()));
+                    }
+                    continue;
+                }
                 // a partial quad repeats its first pair in the unused lanes, which are not added
                 let j = |l: usize| *q.get(l).unwrap_or(&q[0]) as usize;
                 let (j0, j1, j2, j3) = (j(0), j(1), j(2), j(3));

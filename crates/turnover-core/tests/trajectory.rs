@@ -124,6 +124,7 @@ fn forces_are_continuous_across_division() {
     for (w0, expected_ratio) in [(0.5, 1.0), (1.0, 2.0)] {
         let mut cfg = config(GeometryKind::Periodic2d, 10.0, &[0.0]);
         cfg.dt = 1e-6;
+        cfg.run.final_time = 1.0; // within the clock's 2^32 steps at this dt
         cfg.model.node_weight_at_birth = w0;
         cfg.model.death_rate = 0.0;
         cfg.model.growth_rate = 1.0;
