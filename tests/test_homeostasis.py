@@ -70,3 +70,45 @@ def test_littles_law_e0():
 def test_littles_law_slow(e, theory):
     assert 1.0 / (1.0 + 0.01 / degradation_rate(e)) == pytest.approx(theory, abs=5e-6)
     assert_littles_law(e, length=400.0, samples=3000, seed=2)
+
+
+# docs/validation.md, claims 1 and 2 (2D box 20 x 20, one homeostasis run per E, t = 0..1000
+# after 500 of equilibration, dt = 1e-3): rho_h (alive cells per area) and P_h = <F_int> of
+# the alive cells, each +- its standard error (blocks of 50 time units).
+VALIDATED_2D = {
+    -20.0: ((0.9223, 0.0024), (4.010, 0.011)),
+    0.0: ((0.935, 0.0019), (3.951, 0.011)),
+    20.0: ((0.9994, 0.0016), (4.019, 0.010)),
+}
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("e", sorted(VALIDATED_2D))
+def test_homeostatic_density_and_pressure_match_the_validated_values(e):
+    """The engine of today against the validated values of an earlier engine: a new realisation
+    (another seed, the trajectories differ) must agree within two combined standard errors."""
+    size = 20.0
+    cfg = Config(
+        geometry={"kind": "periodic-2d", "size": [size, size]},
+        clones=[{"name": "only", "degradation_factor": e}],
+        dt=1e-3,
+        run={"equilibration_time": 500.0, "final_time": 1000.0},
+    )
+    sim = Simulation(cfg, seed=7)
+    sim.run(until=0.0)
+    every, block = 5.0, 10
+    density, pressure = [], []
+    for k in range(200):
+        sim.run(until=(k + 1) * every)
+        o = sim.observe()
+        alive = o["alive"].sum()
+        density.append(alive / size**2)
+        pressure.append(o["backbone_force_alive"].sum() / alive)
+    for name, values, (reference, reference_error) in zip(
+        ("rho_h", "P_h"), (density, pressure), VALIDATED_2D[e], strict=True
+    ):
+        blocks = np.asarray(values).reshape(-1, block).mean(axis=1)
+        mean, error = blocks.mean(), blocks.std(ddof=1) / np.sqrt(blocks.size)
+        z = (mean - reference) / np.hypot(error, reference_error)
+        found = f"{name} = {mean:.4f} +- {error:.4f}, validated {reference}"
+        assert abs(z) < 2.0, f"E = {e}: {found} (z = {z:+.2f})"
