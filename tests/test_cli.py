@@ -194,6 +194,19 @@ def test_figures_refuse_a_full_folder_and_overwrite_removes_the_earlier_figures(
     assert (folder / "notes.txt").read_text() == "mine"  # not a file of turnover figures
 
 
+def test_figures_shows_a_bar_with_a_total(tiny_demo, tmp_path):
+    """Issue 17, item 2: the figures' bar counts steps out of a total and reaches it."""
+    out, _, _ = tiny_demo
+    studies = [str(out / "periodic-2d"), str(out / "disk")]
+    args = ["figures", *studies, "--out", str(tmp_path / "f"), "--pid-permutations", "5"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    # 2 loads, 2 analyses, 9 figure steps, the PID of 2D and of the disk (whole, wall, bulk)
+    assert "figures: 100%" in result.output
+    assert "17/17 steps" in result.output
+    assert not re.search(r"(?<![/\d])\d+ steps? \[", result.output)  # a count without a total
+
+
 def test_figures_of_a_directory_that_is_no_study(tmp_path):
     result = CliRunner().invoke(main, ["figures", str(tmp_path), "--out", str(tmp_path / "f")])
     assert result.exit_code == 1

@@ -115,7 +115,7 @@ def test_an_existing_directory_is_refused_and_overwrite_reruns_identically(
     with pytest.raises(RunDirectoryError, match="not empty"):
         turnover.run(tiny_toml, out)
     # overwrite replaces the run files (and leaves others); the progress bar shows
-    monkeypatch.setattr(turnover.runner, "PROGRESS_DELAY", 0.0)
+    monkeypatch.setattr(turnover._progress, "PROGRESS_DELAY", 0.0)
     turnover.run(tiny_toml, out, overwrite=True, progress=True)
     assert "cells" in capsys.readouterr().err
     assert (out / "notes.txt").read_text() == "keep"

@@ -190,7 +190,10 @@ def test_run_until_a_time_the_clock_cannot_reach_is_refused():
     assert sim.step == 0
 
 
-def test_progress_bar_runs(capsys):
+def test_progress_bar_runs(capsys, monkeypatch):
+    from turnover import _progress
+
+    monkeypatch.setattr(_progress, "PROGRESS_DELAY", 0.0)
     sim = Simulation(box(run={"equilibration_time": 2.0, "final_time": 0.0}))
     sim.run(progress=True)
     assert sim.time == pytest.approx(0.0, abs=1e-9)

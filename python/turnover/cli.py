@@ -487,12 +487,22 @@ def figures(
         chosen[key.strip()] = value.strip()
     with (
         _one_line_errors(out, hint="check the study directories"),
-        tqdm(desc="figures", unit=" step", dynamic_ncols=True) as bar,
+        tqdm(
+            desc="figures",
+            unit=" step",
+            dynamic_ncols=True,
+            bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} steps [{elapsed}<{remaining}{postfix}]",
+        ) as bar,
     ):
+        begun = 0
 
-        def step(text: str) -> None:
+        def step(text: str, planned: int) -> None:
+            # called as a step begins: the bar counts the steps before it
+            nonlocal begun
+            bar.total = planned
             bar.set_postfix_str(text, refresh=False)
-            bar.update(1)
+            bar.update(begun - bar.n)
+            begun += 1
 
         report = make_figures(
             studies,
@@ -504,6 +514,8 @@ def figures(
             progress=step,
             overwrite=overwrite,
         )
+        bar.set_postfix_str("done", refresh=False)
+        bar.update(bar.total - bar.n)
     _print_report(report)
 
 

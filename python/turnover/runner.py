@@ -30,7 +30,6 @@ import os
 import signal
 import socket
 import threading
-import time as clock
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -38,11 +37,11 @@ from typing import Any
 
 import numpy as np
 import xarray as xr
-from tqdm import tqdm
 
 from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
 from turnover._files import read_json_document
+from turnover._progress import RunProgress
 from turnover._provenance import __version__, git_commit, now
 from turnover.config import Config
 from turnover.io import observables, trajectory
@@ -71,8 +70,6 @@ STATUS_FORMAT = "turnover-run"
 RESUME_FREE_KEYS = frozenset({"threads", "run.seed", "run.final_time"})
 #: Longest stretch of simulated time between two updates of the progress bar.
 CHUNK_TIME = 1.0
-#: The progress bar appears only for runs that last longer than this (seconds).
-PROGRESS_DELAY = 3.0
 _TOML_SEED_LIMIT = 2**63
 
 
@@ -426,35 +423,24 @@ class _Job:
 
     @contextlib.contextmanager
     def progress_bar(self, progress: Any) -> Iterator[Any]:
+        """A bar on a terminal, a plain line a minute otherwise (`turnover._progress`), with
+        the time left estimated from node-steps; a callable `progress` instead."""
         engine = self.sim._engine
         if callable(progress):
             yield lambda done: progress(engine.time, engine.cell_count)
             return
-        start = engine.time
-        began = clock.perf_counter()
         node_steps = 0
-        with tqdm(
-            total=round(self.final_time - start, 6),
-            disable=not progress or self.steps_to(self.final_time) == 0,
-            delay=PROGRESS_DELAY,
-            unit="t",
-            desc="turnover",
-            bar_format="{l_bar}{bar}| {postfix} [{elapsed}<{remaining}]",
-            dynamic_ncols=True,
+        with RunProgress(
+            engine.time,
+            self.final_time,
+            enabled=bool(progress) and self.steps_to(self.final_time) > 0,
         ) as bar:
 
             def update(done: int) -> None:
                 nonlocal node_steps
                 node_steps += done
-                if bar.disable:
-                    return
-                bar.update(round(engine.time - start, 6) - bar.n)
-                speed = node_steps / max(clock.perf_counter() - began, 1e-9)
-                bar.set_postfix_str(
-                    f"t = {engine.time:.1f} / {self.final_time:g}, {engine.cell_count} cells, "
-                    f"{speed:.3g} node-steps/s",
-                    refresh=False,
-                )
+                steps_left = self.steps_to(self.final_time)
+                bar.update(engine.time, engine.cell_count, steps_left, node_steps)
 
             yield update
 

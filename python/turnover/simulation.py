@@ -12,11 +12,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from tqdm import tqdm
 
 from turnover import _core
 from turnover._atomic import atomic_write
 from turnover._core import CheckpointError, ConfigError
+from turnover._progress import RunProgress
 from turnover.config import Config
 from turnover.state import Forces, State
 
@@ -97,12 +97,13 @@ class Simulation:
     def run(self, until: float | None = None, progress: bool = False) -> None:
         """Advance to time `until` (default: the config's ``run.final_time``).
 
-        Runs in chunks of about one time unit; a progress bar (time reached, cells present)
-        updates between chunks when `progress` is true. Does nothing if `until` is not later
-        than the current time. Raises ConfigError (naming ``run.final_time``) for an `until`
-        the clock cannot reach, as the config would, and SimulationError on a blow-up (NaN, or
-        a node moving more than a node radius in one step); the message names the step and
-        the cell.
+        Runs in chunks of about one time unit; with `progress`, a progress bar (time reached,
+        cells present, the time left estimated from node-steps) updates between chunks, or a
+        plain line about once a minute where stderr is not a terminal. Does nothing if
+        `until` is not later than the current time. Raises ConfigError (naming
+        ``run.final_time``) for an `until` the clock cannot reach, as the config would, and
+        SimulationError on a blow-up (NaN, or a node moving more than a node radius in one
+        step); the message names the step and the cell.
         """
         engine = self._engine
         target = float(self.config.run["final_time"] if until is None else until)
@@ -112,26 +113,16 @@ class Simulation:
         if until is not None:  # the engine's rules for a final time: finite, on the clock
             self.config.with_values({"run.final_time": target})
         chunk = max(1, round(CHUNK_TIME / engine.dt))
-        start = engine.time
-        with tqdm(
-            total=round(target - start, 6),
-            disable=not progress,
-            unit="t",
-            bar_format="{l_bar}{bar}| {postfix} [{elapsed}<{remaining}]",
-            desc="turnover",
-            dynamic_ncols=True,
-        ) as bar:
+        node_steps = 0
+        with RunProgress(engine.time, target, enabled=progress) as bar:
             done = 0
             while done < total:
                 k = min(chunk, total - done)
+                cells = engine.cell_count
                 engine.advance(k)
                 done += k
-                if progress:
-                    bar.update(round(engine.time - start, 6) - bar.n)
-                    bar.set_postfix_str(
-                        f"t = {engine.time:.1f} / {target:g}, {engine.cell_count} cells",
-                        refresh=False,
-                    )
+                node_steps += 2 * cells * k
+                bar.update(engine.time, engine.cell_count, total - done, node_steps)
 
     def state(self) -> State:
         """The cells present now (alive, and dead until removal), as numpy arrays."""

@@ -183,7 +183,7 @@ def make_figures(
     pid_definition: str = "pair-mean",
     movie_frames: int = 200,
     select: Mapping[str, str] | None = None,
-    progress: Callable[[str], None] | None = None,
+    progress: Callable[[str, int], None] | None = None,
     overwrite: bool = False,
 ) -> FigureReport:
     """Analyse the studies and write every figure they support into `out`.
@@ -202,7 +202,8 @@ def make_figures(
         movie_frames: most frames of the movie.
         select: one value per sweep axis of the studies (``{"dt": "0.002"}``): the figures
             show those state points. A study that sweeps a parameter needs a value for it.
-        progress: called with a short text before each step.
+        progress: called before each step with a short text and the number of steps
+            planned (known once the studies are loaded; a bar's total).
         overwrite: replace the figures in a non-empty `out`: the files its figures.json
             lists are removed first (after the studies have loaded), so that no figure of an
             earlier call survives that this one does not write. Without it a non-empty `out`
@@ -221,7 +222,13 @@ def make_figures(
             "directory"
         )
     report = FigureReport(out)
-    say = progress or (lambda _: None)
+    # steps: load each study, analyse each geometry, the figures, the PID of each sample set
+    planned = 2 * len(studies) + len(_FIGURE_STEPS)
+
+    def say(text: str) -> None:
+        if progress is not None:
+            progress(text, planned)
+
     by_geometry: dict[str, _Study] = {}
     for path in map(Path, studies):
         say(f"loading {path}")
@@ -231,10 +238,17 @@ def make_figures(
             continue
         by_geometry[study.geometry] = study
     ordered = [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
+    planned = len(studies) + len(ordered) + len(_FIGURE_STEPS)
+    planned += sum(
+        3 if s.geometry == "disk" else 1
+        for s in ordered
+        if s.competition is not None and s.homeostasis is not None
+    )
     out.mkdir(parents=True, exist_ok=True)
     _remove_earlier_figures(out)
 
     def write(name: str, make: Callable[[], Path | None]) -> None:
+        assert name in _FIGURE_STEPS, name
         say(name)
         start = time.perf_counter()
         try:
@@ -390,6 +404,7 @@ def make_figures(
             regions = [None] if s.geometry != "disk" else [None, "wall", "bulk"]
             for region in regions:
                 label = paper.GEOMETRY_LABELS[s.geometry] + ("" if region is None else f" {region}")
+                say(f"PID {label}")
                 try:
                     samples = pid_samples(
                         s.competition, homeo[s.geometry], region=region, definition=pid_definition
@@ -412,7 +427,6 @@ def make_figures(
                     report.notes.append(
                         f"PID {label}: {samples.attrs['dropped']} pairs left out (no finished run)"
                     )
-                say(f"PID {label}")
                 try:
                     result = pid_over_time(
                         samples.compute(), times=pid_times, n_perm=pid_permutations
@@ -482,6 +496,20 @@ def _remove_earlier_figures(out: Path) -> None:
     for path in listed:
         (out / path.name).unlink(missing_ok=True)
     record_path.unlink()
+
+
+#: The figure steps of `make_figures`, in order (one progress step each).
+_FIGURE_STEPS = (
+    "fig1-model-functions.png",
+    "fig2-snapshot-fitness.png",
+    "fig3-homeostasis-competition.png",
+    "alive-fraction.png",
+    "fig4-confinement-fitness.png",
+    "fig5-disk-structure.png",
+    "fig6-pid.png",
+    "coarsening.png",
+    "movie",
+)
 
 
 class _Skip(Exception):
