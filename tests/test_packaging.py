@@ -74,3 +74,17 @@ def test_the_extension_names_the_commit_it_was_built_from(monkeypatch, tmp_path)
         assert _provenance.git_commit() == built
     finally:
         _provenance.git_commit.cache_clear()
+
+
+def test_the_wheel_script_builds_for_old_glibc():
+    """scripts/wheel.sh (too slow for every CI run: a release build from scratch) builds the
+    manylinux2014 wheel with zig and checks its tag; the installation page shows that command,
+    not the plain `maturin build`, whose wheel needs the building machine's glibc."""
+    script = (ROOT / "scripts" / "wheel.sh").read_text(encoding="utf-8")
+    assert "--zig" in script
+    assert "--compatibility manylinux2014" in script
+    assert "auditwheel" in script
+    assert 'bin/turnover" --version' in script  # the installed wheel's command
+    page = (ROOT / "docs" / "getting-started.md").read_text(encoding="utf-8")
+    assert "bash scripts/wheel.sh" in page
+    assert "maturin build --release  " not in page
