@@ -1,10 +1,12 @@
 """Sphinx configuration of the turnover documentation site.
 
-Build it with ``bash scripts/docs.sh`` (which installs Sphinx and MyST into .venv when missing)
+Build it with ``bash scripts/docs.sh`` (which installs the docs extra into .venv when missing)
 or, in a set-up .venv, ``.venv/bin/sphinx-build -W --keep-going -b html docs docs/_build/html``.
-The pages are Markdown (MyST); the API reference is generated from the package's docstrings, so
-the package and its engine must be importable (``bash scripts/setup.sh``). The build needs no
-network (see decisions/0009-sphinx-docs.md).
+The pages are Markdown (MyST); the tutorial page is the notebook docs/tutorial.ipynb (also
+reached as examples/tutorial.ipynb, a link), executed by MyST-NB at every build; the API reference is generated
+from the package's docstrings, so the package and its engine must be importable
+(``bash scripts/setup.sh``). Neither the build nor the built site needs a network: MathJax is
+served from the site (docs/_ext/offline_mathjax.py; decisions 0009 and 0014).
 """
 
 from __future__ import annotations
@@ -25,16 +27,26 @@ release = turnover.__version__
 version = ".".join(release.split(".")[:2])
 
 extensions = [
-    "myst_parser",
+    "myst_nb",  # MyST Markdown pages and Jupyter notebooks (includes myst_parser)
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    "offline_mathjax",
     "repository_links",
 ]
 
 root_doc = "index"
-source_suffix = {".md": "markdown", ".rst": "restructuredtext"}
-exclude_patterns = ["_build", "_ext", "Thumbs.db", ".DS_Store"]
+exclude_patterns = ["_build", "_ext", "Thumbs.db", ".DS_Store", "**/tutorial-output"]
+
+# The tutorial notebook is stored without outputs and executed at every build (about 15 s, a
+# quick-scale run), in a temporary folder, so the page shows what this version computes. An
+# error in a cell fails the build.
+nb_execution_mode = "auto"
+nb_execution_in_temp = True
+nb_execution_timeout = 120
+nb_execution_raise_on_error = True
+nb_execution_show_tb = True
+nb_merge_streams = True
 
 # MyST: $...$ and $$...$$ math as written in the Markdown pages, ::: fences, anchors for the
 # headings that pages link to (model.md#units).
@@ -56,14 +68,10 @@ napoleon_use_rtype = False
 
 # No intersphinx: the build must work offline. Links to numpy or xarray are written as URLs.
 
-html_theme = "alabaster"
+# Furo: the theme of many scientific Python projects, with a search box and a light/dark mode;
+# it loads nothing from other hosts.
+html_theme = "furo"
 html_title = f"turnover {release}"
-html_theme_options = {
-    "description": "Competition in cellular renewing active matter",
-    "fixed_sidebar": True,
-    "page_width": "1100px",
-    "sidebar_width": "240px",
-}
 html_static_path: list[str] = []
 html_show_sourcelink = True
 

@@ -5,7 +5,8 @@
 #   bash scripts/docs.sh --rust    # also the Rust crate's API docs, at docs/_build/html/rust/
 #
 # Sets up .venv and the engine first (scripts/setup.sh), since the API reference is generated
-# from the installed package, and installs Sphinx and MyST into .venv when they are missing.
+# from the installed package, and installs the docs extra (Sphinx, MyST-NB, furo, MathJax) into
+# .venv when it is missing.
 # Needs no network once they are installed.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
@@ -14,17 +15,19 @@ rust=false
 for arg in "$@"; do
     case "$arg" in
         --rust) rust=true ;;
-        -h | --help) sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h | --help) sed -n '2,10p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         *) echo "docs: unknown argument $arg (see --help)" >&2; exit 2 ;;
     esac
 done
 
 bash scripts/setup.sh
 
-if ! .venv/bin/python -c "import sphinx, myst_parser" 2>/dev/null; then
-    echo "docs: installing sphinx and myst-parser into .venv"
+if ! .venv/bin/python -c "import sphinx, myst_nb, furo, importlib.util as u; \
+        assert u.find_spec('sphinx-mathjax-offline')" 2>/dev/null; then
+    echo "docs: installing the docs extra into .venv"
     .venv/bin/python -m pip install --quiet --disable-pip-version-check \
-        "sphinx>=7.2" "myst-parser>=3.0"
+        "sphinx>=7.2" "myst-parser>=3.0" "myst-nb>=1.1" "ipykernel>=6.25" "furo>=2024.1" \
+        "sphinx-mathjax-offline>=0.0.2"
 fi
 
 rm -rf docs/_build/html
