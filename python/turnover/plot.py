@@ -310,7 +310,7 @@ def clone_fractions(
     death_rate: float | None = None,
     dpi: int = 150,
 ) -> Path:
-    """Plot each clone's fraction N_clone / N_total over time (spec section 9, fitness).
+    """Plot each clone's fraction N_clone / N_total over time (the fitness of docs/output.md).
 
     `counts` is (n_times, n_clones): cells of each clone present (alive plus dead, until
     removal). Shades the equilibration t < 0 (labels not inherited) and marks 0.5. With

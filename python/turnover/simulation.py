@@ -26,10 +26,10 @@ CHUNK_TIME = 1.0
 
 
 class Simulation:
-    """A simulation of the model (spec sections 2 to 8), a pure function of (config, seed).
+    """A simulation of the model (docs/model.md), a pure function of (config, seed).
 
-    ``Simulation(cfg, seed)`` holds the random fill at t = -equilibration_time (spec section 8);
-    `run` advances it. `seed` defaults to ``cfg.run["seed"]``.
+    ``Simulation(cfg, seed)`` holds the random fill at t = -equilibration_time (model
+    reference, Initialisation); `run` advances it. `seed` defaults to ``cfg.run["seed"]``.
     """
 
     __slots__ = ("_engine",)
@@ -129,7 +129,8 @@ class Simulation:
         return State(**self._engine.state())
 
     def degradation_scales(self) -> np.ndarray:
-        """S_i of every cell now (spec 6.2; 1 while alive), in the order of `state`."""
+        """S_i of every cell now (model reference, Degradation; 1 while alive), in the order of
+        `state`."""
         return self._engine.degradation_scales()
 
     def forces(self) -> Forces:
@@ -137,12 +138,13 @@ class Simulation:
         return Forces(**self._engine.forces())
 
     def observe(self) -> dict[str, Any]:
-        """What the paper measures, of the current state (spec section 9), as a dict of sums.
+        """What the paper measures, of the current state, as a dict of sums.
 
-        Per clone (n_clones,): ``alive``, ``dead`` and ``interacting`` (alive plus dead with
-        S >= effective_removal_threshold) counts, and more (backbone-force sums, virial
-        tensors, and per-annulus sums in the disk); the keys are listed in
-        `turnover._core.Engine.observe`."""
+        The counts ``alive``, ``dead`` and ``interacting`` (alive plus dead with
+        S >= effective_removal_threshold) are arrays of shape ``(n_clones,)``, one entry per
+        clone. The other keys (backbone-force sums, virial tensors, and per-annulus sums in the
+        disk) are listed in `turnover._core.Engine.observe`; docs/output.md defines the
+        observables the run directory derives from them."""
         return self._engine.observe()
 
     @property

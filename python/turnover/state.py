@@ -1,4 +1,4 @@
-"""Cell states and forces as numpy arrays, one row per cell (spec section 2).
+"""Cell states and forces as numpy arrays, one row per cell (model reference, Cell state).
 
 `State` is what `Simulation.state()` returns, and what `Simulation.from_state` starts from; it
 can be built by hand from arrays, e.g. two cells in contact::
@@ -32,7 +32,8 @@ class State:
     Arrays have one row per cell, n = len(state); `nodes` is [cell, P/N, xy].
     Optional when built by hand: `id` (default 0..n-1), `parent` (-1: none), `death_time`
     (NaN: alive), `alive` (True), and `nodes`, derived from the centre, angle and separation as
-    x_P = c + (b/2) e, x_N = c - (b/2) e with e = (cos phi, sin phi) (spec section 2).
+    x_P = c + (b/2) e, x_N = c - (b/2) e with e = (cos phi, sin phi) (model reference, Cell
+    state).
     `Simulation.from_state` uses centre, angle and separation; `nodes` is for reading.
     """
 
@@ -107,7 +108,7 @@ class State:
 
 @dataclass(kw_only=True, eq=False)
 class Forces:
-    """Forces of one state, without stepping (spec sections 3.1 to 3.4)."""
+    """Forces of one state, without stepping (model reference, Contact force to Wall)."""
 
     node_forces: FloatArray
     """External force (contact + wall) on each node, (n, 2, 2) as [cell, P/N, xy]."""
@@ -127,7 +128,8 @@ class Forces:
 
 
 def node_positions(center: FloatArray, angle: FloatArray, separation: FloatArray) -> FloatArray:
-    """x_P = c + (b/2) e and x_N = c - (b/2) e, e = (cos phi, sin phi) (spec section 2).
+    """x_P = c + (b/2) e and x_N = c - (b/2) e, e = (cos phi, sin phi) (model reference, Cell
+    state).
 
     Returns (n, 2, 2) as [cell, P/N, xy].
     """

@@ -1,7 +1,9 @@
 """Analyses of saved data: pure functions from arrays to arrays or result objects.
 
 Nothing here runs a simulation. Each function documents its units, its formula and where the
-formula comes from (the paper, ``shared/docs/model-spec.md`` or ``shared/docs/pid-spec.md``).
+formula comes from (the paper, or the model reference docs/model.md; the PID functions cite
+"pid-spec", the developers' notes on reimplementing the paper's PID analysis, which are not
+distributed).
 
 * `theory`: the model's closed-form predictions, S(E, g), k_deg(E), the active fraction and
   density, time in generations.

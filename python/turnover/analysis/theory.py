@@ -7,7 +7,8 @@ adds only what follows from them by arithmetic.
 
 Units: time in the unit where k_death = 0.01 and T_deg = 10 (docs/model.md, Units); densities in
 cells per unit length (1D) or per unit area (2D), the unit length being the node diameter.
-E = +inf and E = -inf are allowed everywhere (model-spec 6.2, 6.3: the paper's SM runs them).
+E = +inf and E = -inf are allowed everywhere (model reference, Degradation: the paper's SM runs
+them).
 """
 
 from __future__ import annotations
@@ -48,8 +49,8 @@ def degradation_scale(degradation_factor: ArrayLike, g: ArrayLike) -> np.ndarray
     for g >= 1. E = +inf gives S = 0 from the moment of death, g = 0 included; E = -inf gives
     S = 1 for g < 1.
 
-    Source: paper Eq. (3) with the corrected denominator 1 - e^{-E} (model-spec 6.2, Erratum 1
-    in docs/model.md); evaluated by the engine (`lifecycle.rs`, `degradation_scale`).
+    Source: paper Eq. (3) with the corrected denominator 1 - e^{-E} (Erratum 1 in docs/model.md,
+    Degradation); evaluated by the engine (`lifecycle.rs`, `degradation_scale`).
 
     Args:
         degradation_factor: E (dimensionless), any values except NaN.
@@ -77,7 +78,7 @@ def degradation_rate(
     the inverse time from death to S = s. Limits: 1/((1 - s) T_deg) at E = 0 (0.1111 at the
     defaults), 1/T_deg at E = -inf, +inf at E = +inf.
 
-    Source: paper Eq. (4) with the corrected sign (model-spec 6.3, Erratum 2 in docs/model.md);
+    Source: paper Eq. (4) with the corrected sign (Erratum 2 in docs/model.md, Degradation);
     evaluated by the engine (`lifecycle.rs`, `degradation_rate`).
 
     Args:
@@ -108,8 +109,8 @@ def active_fraction(
     N_dead,eff = N_alive k_death/k_deg. Values at the defaults: 0.90953 (E = -20), 0.91743 (E = 0),
     0.98862 (E = 20); 1/1.1 at E = -inf and 1 at E = +inf.
 
-    Source: paper Eq. (activedensity); model-spec 9 (rho~_t = alive plus dead with S >= s) and
-    the table of model-spec 11.
+    Source: paper Eq. (activedensity); rho~_t = alive plus dead with S >= s (docs/output.md);
+    the table of docs/model.md, Degradation.
 
     Args:
         degradation_factor: E (dimensionless).
@@ -141,7 +142,7 @@ def active_density(
     is a prediction of how rho_h varies with E (paper Fig. 3c); with each run's own rho~_t it is a
     check of `active_fraction`.
 
-    Source: paper Eq. (activedensity); model-spec 9 and 11.
+    Source: paper Eq. (activedensity); docs/output.md and the table of docs/model.md, Degradation.
 
     Args:
         degradation_factor: E (dimensionless).
@@ -165,7 +166,7 @@ def generations(t: ArrayLike, death_rate: float = 0.01) -> np.ndarray | float:
     balance deaths at rate k_death) replaces half of its cells: 69.31 time units at the default
     k_death = 0.01, so the paper's t_f = 5000 is 72.1 generations.
 
-    Source: docs/model.md, Units; model-spec 10 (t_f row).
+    Source: docs/model.md, Units.
 
     Args:
         t: time (time units).

@@ -1,7 +1,7 @@
 """The observables of one run as one xarray Dataset, written to netCDF-4/HDF5 (h5netcdf).
 
 `observations_to_dataset` turns the sums that `Simulation.observe()` returns (one dict per
-observation time; spec section 9) into the quantities the paper analyses: counts and fitness
+observation time) into the quantities the paper analyses: counts and fitness
 per clone, active density, the two pressure measures (mean backbone force F_int and the virial)
 with the stress tensors, and in the disk the same per equal-area annulus and per named region.
 Ratios are formed here, from the engine's sums, and nowhere else; a ratio with a zero
