@@ -335,6 +335,48 @@ def test_info_describes_the_run_directory(cli_run):
         assert re.search(rf"{re.escape(name)} +\d+(\.\d)? k?B", text), name
 
 
+BLOWING_UP = """\
+dt = 0.1
+[geometry]
+kind = "periodic-2d"
+size = [6.0, 6.0]
+[[clones]]
+name = "A"
+degradation_factor = 0.0
+[init]
+density = 0.3
+[model]
+growth_rate = 1.0
+[run]
+equilibration_time = 0.0
+final_time = 2.0
+[observe]
+every = 1.0
+"""
+
+
+def test_info_on_a_failed_run_says_what_will_help(tmp_path):
+    """Issue 17, item 6: not 'continue it with --resume' (which fails at the same step) but a
+    smaller dt; with it the run recovers, and info lists the change."""
+    config = tmp_path / "b.toml"
+    config.write_text(BLOWING_UP)
+    out = tmp_path / "b"
+    failed = CliRunner().invoke(main, ["run", str(config), "--out", str(out), "--quiet"])
+    assert failed.exit_code == 1
+    assert "dt = 0.1 is too large" in failed.output
+    assert "Traceback" not in failed.output
+    text = CliRunner().invoke(main, ["info", str(out)]).output
+    assert "status          failed\n" in text
+    assert "continue it with --resume" not in text
+    assert "to continue     resume with a smaller dt (now 0.1; e.g. dt = 0.05" in text
+    config.write_text(BLOWING_UP.replace("dt = 0.1", "dt = 0.005"))
+    args = ["run", str(config), "--out", str(out), "--resume", "--quiet"]
+    assert CliRunner().invoke(main, args).exit_code == 0
+    text = CliRunner().invoke(main, ["info", str(out)]).output
+    assert "status          finished" in text
+    assert "resumed         at t = 0 with dt 0.1 -> 0.005" in text
+
+
 def test_run_errors_are_one_line_without_traceback(cli_run, tmp_path):
     root, out, _ = cli_run
     tiny = str(root / "tiny.toml")

@@ -432,3 +432,88 @@ def test_extinction_is_reported_once(tmp_path):
     with pytest.warns(turnover.PopulationWarning, match="died out") as record:
         turnover.run(cfg, tmp_path / "run", progress=False)
     assert len([w for w in record if issubclass(w.category, turnover.PopulationWarning)]) == 1
+
+
+def _blowing_up(final_time: float = 4.0) -> Config:
+    """dt = 0.1 is far too large: the run fails at step 2 (t = 0.2), after its first
+    checkpoint (t = 0); dt = 0.005 runs through."""
+    return Config(
+        geometry={"kind": "periodic-2d", "size": [6.0, 6.0]},
+        clones=[{"name": "A", "degradation_factor": 0.0}],
+        dt=0.1,
+        init={"density": 0.3},
+        run={"equilibration_time": 0.0, "final_time": final_time},
+        model={"growth_rate": 1.0},
+        observe={"every": 1.0, "snapshot_every": 1.0, "checkpoint_every": 2.0},
+    )
+
+
+def test_a_failed_run_resumes_with_a_smaller_dt_from_its_last_good_checkpoint(tmp_path):
+    """Issue 17, item 6: resuming a failed run as it is fails at the same step; `describe`
+    says what helps; with a smaller dt it continues from the last good checkpoint, and
+    status.json and observables.nc record the change."""
+    from turnover.runner import describe
+
+    out, cfg = tmp_path / "run", _blowing_up()
+    with pytest.raises(turnover.SimulationError, match=r"^step 2 \(t = 0\.200000\)"):
+        turnover.run(cfg, out, progress=False)
+    with pytest.raises(turnover.SimulationError, match=r"^step 2 \(t = 0\.200000\)"):
+        turnover.run(cfg, out, resume=True, progress=False)
+    info = describe(out)
+    assert info["status"]["state"] == "failed"
+    assert info["recovery"].startswith("resume with a smaller dt (now 0.1; e.g. dt = 0.05")
+    turnover.run(cfg.with_values({"dt": 0.005}), out, resume=True, progress=False)
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "finished"
+    assert status["time"] == pytest.approx(4.0)
+    assert status["step"] == 800  # 4 / 0.005 after the checkpoint at step 0
+    [change] = status["resumes"]
+    assert change["changed"] == {"dt": [0.1, 0.005]}
+    assert change["after"] == "failed"
+    assert change["error"].startswith("step 2 (t = 0.200000)")
+    assert change["time"] == 0.0
+    assert Config.from_toml(out / "config.toml").dt == 0.005
+    ds = read_observables(out / "observables.nc")
+    np.testing.assert_allclose(ds["time"].values, [0.0, 1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(ds["step"].values, [0, 200, 400, 600, 800])
+    assert json.loads(ds.attrs["resumes"]) == status["resumes"]
+    np.testing.assert_array_equal(frame_steps(out / "trajectory.gsd"), [0, 200, 400, 600, 800])
+    # a later resume with the new dt needs no change: it continues the restarted engine
+    turnover.run(cfg.with_values({"dt": 0.005}), out, resume=True, final_time=5.0, progress=False)
+    again = json.loads((out / "status.json").read_text())
+    assert again["step"] == 1000
+    assert again["resumes"] == status["resumes"]
+
+
+def test_a_resume_changes_only_the_listed_keys(tmp_path):
+    out, cfg = tmp_path / "run", _blowing_up()
+    with pytest.raises(turnover.SimulationError):
+        turnover.run(cfg, out, progress=False)
+    other = cfg.with_values({"dt": 0.005, "model.growth_rate": 0.5})
+    with pytest.raises(RunDirectoryError) as e:
+        turnover.run(other, out, resume=True, progress=False)
+    assert "differs from the run's config.toml in model.growth_rate; " in str(e.value)
+    assert "(only dt, neighbors.skin, observe.checkpoint_every, run.max_cells may change)" in str(
+        e.value
+    )
+    assert json.loads((out / "status.json").read_text())["state"] == "failed"
+
+
+def test_a_run_over_max_cells_resumes_with_a_higher_limit(tmp_path, tiny_toml):
+    """The tiny run has 14 cells at t = 4 and 16 at t = 6: with run.max_cells = 15 it fails
+    between, after its checkpoint at t = 4; `describe` says to raise the limit."""
+    from turnover.runner import describe
+
+    out = tmp_path / "run"
+    cfg = Config.from_toml(tiny_toml).with_values({"run.max_cells": 15})
+    with pytest.raises(turnover.SimulationError, match=r"exceed run\.max_cells = 15"):
+        turnover.run(cfg, out, progress=False)
+    assert describe(out)["recovery"].startswith("raise run.max_cells (now 15)")
+    turnover.run(cfg.with_values({"run.max_cells": 1000}), out, resume=True, progress=False)
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "finished"
+    assert status["resumes"][0]["changed"] == {"run.max_cells": [15, 1000]}
+    assert status["resumes"][0]["time"] == pytest.approx(4.0)
+    ds = read_observables(out / "observables.nc")
+    np.testing.assert_allclose(ds["time"].values, np.arange(-10.0, 10.5, 1.0))
+    assert np.all(np.diff(ds["step"].values) == 500)

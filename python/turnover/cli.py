@@ -243,7 +243,7 @@ def format_info(out: Path, info: dict[str, Any]) -> str:
         state = "stopped before the end (killed?); continue it with --resume"
     elif state == "running":
         state = f"running (pid {status['pid']})"
-    elif state in ("interrupted", "failed"):
+    elif state == "interrupted":
         state += "; continue it with --resume"
     reached = "none yet" if status["time"] is None else f"t = {status['time']:g}"
     o = cfg.observe
@@ -258,6 +258,11 @@ def format_info(out: Path, info: dict[str, Any]) -> str:
     ]
     if status.get("error"):
         lines.append(f"  error           {status['error']}")
+    if info.get("recovery"):
+        lines.append(f"  to continue     {info['recovery']}")
+    for change in status.get("resumes", []):
+        changed = ", ".join(f"{k} {a} -> {b}" for k, (a, b) in change["changed"].items())
+        lines.append(f"  resumed         at t = {change['time']:g} with {changed}")
     observations = info["observations"]
     if observations is not None:
         span = info.get("observed_times")

@@ -24,6 +24,7 @@ Contracts), a resumed run's files hold the same values as an uninterrupted run's
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import math
 import os
@@ -68,6 +69,14 @@ STATUS_FORMAT = "turnover-run"
 #: the seed and final time are the run's own (``seed=``, ``final_time=``), and the thread
 #: count does not change the trajectory.
 RESUME_FREE_KEYS = frozenset({"threads", "run.seed", "run.final_time"})
+#: Config entries that a resume may change, to recover a failed run: numerics and limits,
+#: not the model. The run continues from its last checkpoint's cells with the new values
+#: (`_Job.resumed`), and status.json and observables.nc record the change (``resumes``).
+RESUME_CHANGEABLE_KEYS = frozenset(
+    {"dt", "neighbors.skin", "run.max_cells", "observe.checkpoint_every"}
+)
+#: Of those, the ones the engine holds: changing one restarts the engine from the cells.
+_ENGINE_KEYS = frozenset({"dt", "neighbors.skin", "run.max_cells"})
 #: Longest stretch of simulated time between two updates of the progress bar.
 CHUNK_TIME = 1.0
 _TOML_SEED_LIMIT = 2**63
@@ -148,8 +157,8 @@ def run(
     if resume and status is not None:
         _refuse_if_in_use(out, status)
         if (out / CHECKPOINT_FILE).exists():
-            run_seed = _check_resumable(out, config, status, seed)
-            job = _Job.resumed(out, config, status, run_seed, final_time)
+            run_seed, changes = _check_resumable(out, config, status, seed)
+            job = _Job.resumed(out, config, status, run_seed, final_time, changes)
             job.execute(progress, stop_when)
             return out
         # killed before its first checkpoint: nothing to keep, start it again
@@ -195,11 +204,14 @@ class _Job:
         kept: xr.Dataset | None,
         kept_frames: int,
         fresh: bool,
+        step_offset: int = 0,
+        resumes: list[dict[str, Any]] | None = None,
     ) -> None:
         self.out = out
         self.config = config
         self.sim = sim
         self.seed = seed
+        self.engine_seed = sim.seed
         self.final_time = final_time
         self.start_time = start_time
         self.created = created
@@ -207,8 +219,15 @@ class _Job:
         self.observations: list[dict[str, Any]] = []
         self.fresh = fresh
         self.frames = kept_frames
+        # the run's step = the engine's + step_offset (an engine restarted by a resume with a
+        # changed dt counts from 0); the resumes that changed the config, for provenance
+        self.step_offset = step_offset
+        self.resumes = list(resumes or [])
+        # what status.json says of the checkpoint on disk (a restarted engine's seed, offset
+        # and resume record count only once its first checkpoint is written)
+        self.on_disk = (self.engine_seed, step_offset, list(resumes or []))
         # the last checkpoint on disk, and whether this process has written one
-        self.checkpoint_step: int | None = None if fresh else sim.step
+        self.checkpoint_step: int | None = None if fresh else self.step
         self.checkpoint_time: float | None = None if fresh else sim.time
         self.checkpointed = False
         self.every = float(config.observe["every"])
@@ -253,16 +272,48 @@ class _Job:
         status: dict[str, Any],
         seed: int,
         final_time: float | None,
+        changes: dict[str, tuple[Any, Any]] | None = None,
     ) -> _Job:
         sim = Simulation.load_checkpoint(out / CHECKPOINT_FILE, threads=config.threads)
-        if sim.seed != seed:
+        engine_seed = int(status.get("engine_seed", seed))
+        if sim.seed != engine_seed:
             raise RunDirectoryError(
-                f"{out}: {CHECKPOINT_FILE} holds seed {sim.seed}, {STATUS_FILE} seed {seed}"
+                f"{out}: {CHECKPOINT_FILE} holds seed {sim.seed}, {STATUS_FILE} seed {engine_seed}"
             )
+        step_offset = int(status.get("step_offset", 0))
+        resumes = list(status.get("resumes", []))
         final = float(status["final_time"] if final_time is None else final_time)
         if final < sim.time - 0.5 * sim.dt:
             raise RunDirectoryError(
                 f"{out}: final time {final:g} is before the time the run has reached ({sim.time:g})"
+            )
+        config = _effective_config(config, seed, final)
+        # the engine's entries as the checkpoint holds them (config.toml may already carry
+        # those of a resume that failed before its first checkpoint)
+        changes = {k: v for k, v in (changes or {}).items() if k not in _ENGINE_KEYS}
+        held, wanted = dict(_flatten(sim.config.to_dict())), dict(_flatten(config.to_dict()))
+        for key in sorted(_ENGINE_KEYS):
+            if held.get(key) != wanted.get(key):
+                changes[key] = (held.get(key), wanted.get(key))
+        if changes:
+            step = sim.step + step_offset
+            if changes.keys() & _ENGINE_KEYS:
+                # a new engine from the checkpoint's cells: same cells, time and clone set;
+                # alive cells draw their remaining lifetimes anew (exact in distribution:
+                # death comes at a constant rate), from a seed of its own
+                engine_seed = _restart_seed(seed, step)
+                sim = Simulation.from_state(config, sim.state(), seed=engine_seed)
+                step_offset = step
+            resumes.append(
+                {
+                    "time": sim.time,
+                    "step": step,
+                    "changed": {k: list(v) for k, v in sorted(changes.items())},
+                    "after": status.get("state"),
+                    "error": status.get("error"),
+                    "engine_seed": engine_seed,
+                    "at": now(),
+                }
             )
         config = _effective_config(config, seed, final)
         path = out / OBSERVABLES_FILE
@@ -270,14 +321,15 @@ class _Job:
             kept = observables.read_observables(path)
         except (OSError, ValueError) as e:
             raise RunDirectoryError(f"{path}: cannot be read to resume the run ({e})") from None
-        kept = kept.isel(time=kept["step"].values <= sim.step)
+        reached = sim.step + step_offset
+        kept = kept.isel(time=kept["step"].values <= reached)
         frames = 0
         if float(config.observe["snapshot_every"]) > 0:
             gsd_path = out / TRAJECTORY_FILE
             if not gsd_path.exists():
                 raise RunDirectoryError(f"{gsd_path}: missing; cannot resume the run")
             try:
-                frames = int(np.count_nonzero(trajectory.frame_steps(gsd_path) <= sim.step))
+                frames = int(np.count_nonzero(trajectory.frame_steps(gsd_path) <= reached))
                 trajectory.keep_frames(gsd_path, frames)
             except (OSError, RuntimeError, ValueError) as e:
                 raise RunDirectoryError(
@@ -295,9 +347,21 @@ class _Job:
             kept=kept,
             kept_frames=frames,
             fresh=False,
+            step_offset=step_offset,
+            resumes=resumes,
+        )
+        job.on_disk = (
+            int(status.get("engine_seed", seed)),
+            int(status.get("step_offset", 0)),
+            list(status.get("resumes", [])),
         )
         atomic_write(out / CONFIG_FILE, config.to_toml().encode())
         return job
+
+    @property
+    def step(self) -> int:
+        """The run's step: the engine's, plus the steps before an engine restart."""
+        return self.sim.step + self.step_offset
 
     # --- the loop ------------------------------------------------------------------------
 
@@ -309,7 +373,6 @@ class _Job:
             self.execute_loop(progress)
 
     def execute_loop(self, progress: Any) -> None:
-        engine = self.sim._engine
         try:
             if self.snapshot_every > 0:
                 path = self.out / TRAJECTORY_FILE
@@ -336,7 +399,7 @@ class _Job:
                         self.snapshot()
                     if self.steps_to(t_ckpt) == 0 or self.steps_to(self.final_time) == 0:
                         self.checkpoint()
-            if not self.checkpointed or self.checkpoint_step != engine.step:
+            if not self.checkpointed or self.checkpoint_step != self.step:
                 self.checkpoint()
         except SimulationError as e:
             failure = self.out / FAILURE_FILE
@@ -448,6 +511,7 @@ class _Job:
 
     def observe(self) -> None:
         o = self.sim.observe()
+        o["step"] += self.step_offset
         if not self.extinct and int(o["alive"].sum()) == 0:
             self.extinct = True
             warnings.warn(
@@ -464,7 +528,7 @@ class _Job:
         if self.trajectory is None:
             return
         sim = self.sim
-        self.trajectory.append(sim.state(), sim.degradation_scales(), sim.step)
+        self.trajectory.append(sim.state(), sim.degradation_scales(), self.step)
         self.frames += 1
 
     def checkpoint(self) -> None:
@@ -473,8 +537,9 @@ class _Job:
             self.trajectory.flush()
         observables.write_observables(self.dataset(), self.out / OBSERVABLES_FILE)
         self.sim.save_checkpoint(self.out / CHECKPOINT_FILE)
-        self.checkpoint_step = self.sim.step
+        self.checkpoint_step = self.step
         self.checkpoint_time = self.sim.time
+        self.on_disk = (self.engine_seed, self.step_offset, list(self.resumes))
         self.checkpointed = True
         finished = self.steps_to(self.final_time) == 0
         self.write_status("finished" if finished else "running")
@@ -488,13 +553,15 @@ class _Job:
                 turnover_version=__version__,
                 git_commit=git_commit(),
             )
-            return ds
-        new = observables.observations_to_dataset(
-            self.observations, self.config, seed=self.seed, created=self.created
-        )
-        if self.kept is None:
-            return new
-        return observables.append_observations(self.kept, new)
+        else:
+            ds = observables.observations_to_dataset(
+                self.observations, self.config, seed=self.seed, created=self.created
+            )
+            if self.kept is not None:
+                ds = observables.append_observations(self.kept, ds)
+        if self.resumes:  # provenance: where a resume changed the config
+            ds.attrs["resumes"] = json.dumps(self.resumes)
+        return ds
 
     def observation_count(self) -> int:
         kept = 0 if self.kept is None else self.kept.sizes["time"]
@@ -518,6 +585,9 @@ class _Job:
             "pid": os.getpid(),
             **extra,
         }
+        engine_seed, step_offset, resumes = self.on_disk
+        if resumes:
+            status.update(engine_seed=engine_seed, step_offset=step_offset, resumes=resumes)
         text = json.dumps(status, indent=2) + "\n"
         atomic_write(self.out / STATUS_FILE, text.encode())
 
@@ -546,19 +616,24 @@ def _read_status(out: Path) -> dict[str, Any] | None:
     )
 
 
-def _check_resumable(out: Path, config: Config, status: dict[str, Any], seed: int | None) -> int:
-    """The run's seed, after checking that `config` and `seed` are those of the run."""
+def _check_resumable(
+    out: Path, config: Config, status: dict[str, Any], seed: int | None
+) -> tuple[int, dict[str, tuple[Any, Any]]]:
+    """The run's seed and the changed entries of `RESUME_CHANGEABLE_KEYS` (key: (old, new)),
+    after checking that `config` and `seed` are otherwise those of the run."""
     path = out / CONFIG_FILE
     try:
         stored = Config.from_toml(path)
     except ConfigError as e:
         raise RunDirectoryError(f"{path}: cannot be read to resume the run ({e})") from None
     differing = config_differences(stored, config) - RESUME_FREE_KEYS
-    if differing:
+    refused = differing - RESUME_CHANGEABLE_KEYS
+    if refused:
         raise RunDirectoryError(
             f"{out}: the config differs from the run's {CONFIG_FILE} in "
-            f"{', '.join(sorted(differing))}; resume with the run's own config or start a "
-            "new run in another directory"
+            f"{', '.join(sorted(refused))}; resume with the run's own config (only "
+            f"{', '.join(sorted(RESUME_CHANGEABLE_KEYS))} may change) or start a new run in "
+            "another directory"
         )
     run_seed = int(status["seed"])
     if seed is not None and _seed(config, seed) != run_seed:
@@ -566,7 +641,15 @@ def _check_resumable(out: Path, config: Config, status: dict[str, Any], seed: in
             f"{out}: holds the run with seed {run_seed}, not {seed}; resume without a seed "
             "or start a new run in another directory"
         )
-    return run_seed
+    old, new = dict(_flatten(stored.to_dict())), dict(_flatten(config.to_dict()))
+    return run_seed, {key: (old.get(key), new.get(key)) for key in differing}
+
+
+def _restart_seed(seed: int, step: int) -> int:
+    """The engine seed of a run restarted at `step` with a changed config: its random
+    streams must not repeat those of the run's first `step` steps (keyed by seed and step)."""
+    digest = hashlib.sha256(f"turnover-restart:{seed}:{step}".encode()).digest()
+    return int.from_bytes(digest[:8], "little") % _TOML_SEED_LIMIT
 
 
 def config_differences(a: Config, b: Config) -> set[str]:
@@ -675,6 +758,7 @@ def describe(out: str | os.PathLike[str]) -> dict[str, Any]:
             info["frames"] = trajectory.frame_count(out / TRAJECTORY_FILE)
         except (OSError, RuntimeError) as e:
             info["problems"].append(f"{TRAJECTORY_FILE} cannot be read ({e})")
+    info["recovery"] = recovery_hint(status, config) if status.get("state") == "failed" else None
     info["in_use"] = False
     if status.get("state") == "running":
         try:
@@ -682,6 +766,24 @@ def describe(out: str | os.PathLike[str]) -> dict[str, Any]:
         except RunDirectoryError:
             info["in_use"] = True
     return info
+
+
+def recovery_hint(status: dict[str, Any], config: Config) -> str:
+    """What will let a failed run continue: resuming as it is fails at the same step (the
+    run is deterministic), so a changeable entry (`RESUME_CHANGEABLE_KEYS`) must change."""
+    error = str(status.get("error") or "")
+    if "max_cells" in error:
+        limit = int(config.run["max_cells"])
+        return (
+            f"raise run.max_cells (now {limit}) in the config if this size is wanted, then "
+            "--resume; resuming unchanged fails at the same step"
+        )
+    dt = float(config.dt)
+    return (
+        f"resume with a smaller dt (now {dt:g}; e.g. dt = {dt / 2:g} in the config, then "
+        "--resume): the run continues from its last good checkpoint with the new dt; "
+        "resuming unchanged fails at the same step"
+    )
 
 
 __all__ = ["RunDirectoryError", "RunInterrupted", "config_differences", "describe", "run"]
