@@ -368,9 +368,8 @@ def test_info_on_a_failed_run_says_what_will_help(tmp_path):
     text = CliRunner().invoke(main, ["info", str(out)]).output
     assert "status          failed\n" in text
     assert "continue it with --resume" not in text
-    assert "to continue     resume with a smaller dt (now 0.1; e.g. dt = 0.05" in text
-    config.write_text(BLOWING_UP.replace("dt = 0.1", "dt = 0.005"))
-    args = ["run", str(config), "--out", str(out), "--resume", "--quiet"]
+    assert "to continue     resume with a smaller dt (now 0.1): --resume --set dt=0.05 " in text
+    args = ["run", str(config), "--out", str(out), "--resume", "--quiet", "--set", "dt=0.005"]
     assert CliRunner().invoke(main, args).exit_code == 0
     text = CliRunner().invoke(main, ["info", str(out)]).output
     assert "status          finished" in text
@@ -491,3 +490,74 @@ def test_the_selection_hint_names_axis_values_as_the_coordinates_hold_them():
         ]
     }
     assert _sweep_axes(index) == {"geometry.size": ["16x16", "20x20"], "dt": ["0.002"]}
+
+
+def test_run_set_overrides_the_config_and_records_it(tmp_path):
+    """`--set KEY=VALUE`: validated like the file, written into the resolved config.toml."""
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY_TOML)
+    out = tmp_path / "run"
+    args = ["run", str(config), "--out", str(out), "--quiet", "--set", "model.growth_rate=0.2"]
+    args += ["--set", "run.final_time=-8", "--set", "geometry.size=[9.0, 9.0]"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    resolved = turnover.Config.from_toml(out / "config.toml")
+    assert resolved.model["growth_rate"] == 0.2
+    assert resolved.run["final_time"] == -8.0
+    assert resolved.geometry["size"] == [9.0, 9.0]
+    # resuming with the same overrides is the same run; without them the config differs
+    again = CliRunner().invoke(main, [*args, "--resume"])
+    assert again.exit_code == 0, again.output
+    plain = CliRunner().invoke(main, ["run", str(config), "--out", str(out), "--resume"])
+    assert plain.exit_code == 1
+    assert "differs from the run's config.toml in geometry.size, model.growth_rate" in plain.output
+    for bad, expected in [
+        (
+            "model.growth_rat=0.2",
+            "Error: --set model.growth_rat: unknown field `growth_rat`: "
+            "did you mean `growth_rate`?\n",
+        ),
+        ("model.growth_rate=fast", 'Error: --set model.growth_rate: invalid type: string "fast"'),
+        ("growth_rate", "Error: --set 'growth_rate': allowed KEY=VALUE"),
+        ("clones.5.degradation_factor=1", "Error: --set clones.5: no list entry '5'"),
+    ]:
+        result = CliRunner().invoke(
+            main, ["run", str(config), "--out", str(tmp_path / "bad"), "--set", bad]
+        )
+        assert result.exit_code == 1, bad
+        assert result.output.startswith(expected), result.output
+        assert "Traceback" not in result.output
+        assert len(result.output.splitlines()) == 1
+        assert not (tmp_path / "bad").exists()
+
+
+def test_sweep_set_overrides_the_study(tmp_path):
+    study = tiny_study(tmp_path, "periodic-2d")
+    out = tmp_path / "s"
+    args = ["sweep", str(study), "--out", str(out), "--scheduler", "synchronous", "--quiet"]
+    args += [
+        "--scale",
+        "quick",
+        "--set",
+        "study.homeostasis=false",
+        "--set",
+        "study.pairs=[[20, 0]]",
+    ]
+    args += ["--set", "model.growth_rate=0.2", "--set", "run.final_time=-5"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    index = json.loads((out / "index.json").read_text())
+    assert list(index["runs"]) == ["H=20,L=0/r0000"]
+    assert index["set"]["model.growth_rate"] == 0.2
+    cfg = turnover.Config.from_toml(out / "runs" / "H=20,L=0" / "r0000" / "config.toml")
+    assert cfg.model["growth_rate"] == 0.2
+    assert cfg.run["final_time"] == -5.0
+    without = args[: args.index("model.growth_rate=0.2") - 1] + args[-2:]
+    refused = CliRunner().invoke(main, [*without, "--resume"])
+    assert refused.exit_code == 1
+    assert "model.growth_rate" in refused.output
+    bad = CliRunner().invoke(main, [*args[:-2], "--set", "model.growth_rat=0.2", "--resume"])
+    assert bad.exit_code == 1
+    assert "with --set" in bad.output
+    assert "model.growth_rat: unknown field" in bad.output
+    assert "did you mean `growth_rate`?" in bad.output

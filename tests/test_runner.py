@@ -461,7 +461,7 @@ def test_a_failed_run_resumes_with_a_smaller_dt_from_its_last_good_checkpoint(tm
         turnover.run(cfg, out, resume=True, progress=False)
     info = describe(out)
     assert info["status"]["state"] == "failed"
-    assert info["recovery"].startswith("resume with a smaller dt (now 0.1; e.g. dt = 0.05")
+    assert info["recovery"].startswith("resume with a smaller dt (now 0.1): --resume --set dt=0.05")
     turnover.run(cfg.with_values({"dt": 0.005}), out, resume=True, progress=False)
     status = json.loads((out / "status.json").read_text())
     assert status["state"] == "finished"

@@ -2,10 +2,10 @@
 
     turnover --version
     turnover run CONFIG.toml --out DIR [--seed N] [--resume] [--overwrite] [--final-time T]
-                 [--quiet]
+                 [--set KEY=VALUE]... [--quiet]
     turnover info DIR
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
-                   [--resume] [--quiet]
+                   [--resume] [--set KEY=VALUE]... [--quiet]
     turnover demo --out DIR [--study FILE]... [--scale S] [--workers N] [--overwrite]
     turnover figures STUDY_DIR... --out DIR [--select KEY=VALUE]... [--pid-permutations N]
                      [--pid-times N] [--overwrite]
@@ -68,6 +68,14 @@ def main() -> None:
     default=None,
     help="Override run.final_time; with --resume, extend a finished run to this time.",
 )
+@click.option(
+    "--set",
+    "overrides",
+    metavar="KEY=VALUE",
+    multiple=True,
+    help="Override a config value, e.g. --set model.growth_rate=0.2 (repeatable; VALUE as in "
+    "TOML); validated like the file and written into DIR/config.toml.",
+)
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
 def run_command(
     config_path: Path,
@@ -76,6 +84,7 @@ def run_command(
     resume: bool,
     overwrite: bool,
     final_time: float | None,
+    overrides: tuple[str, ...],
     quiet: bool,
 ) -> None:
     """Run one realisation of CONFIG.toml into the directory DIR.
@@ -86,6 +95,7 @@ def run_command(
     same values as an uninterrupted run's. --resume on a missing or empty DIR says so and
     starts a new run (a batch script may always pass --resume).
     """
+    from turnover.config import Config, parse_overrides
     from turnover.runner import STATUS_FILE, describe, run
 
     began = time.perf_counter()
@@ -93,11 +103,20 @@ def run_command(
         # said even with --quiet: a mistyped DIR would otherwise cost a whole run unnoticed
         what = "no such directory" if not out.exists() else "the directory is empty"
         click.echo(f"nothing to resume in {out} ({what}): starting a new run", err=True)
-    with _one_line_errors(
-        out, hint=f"continue with: turnover run {config_path} --out {out} --resume"
-    ):
+    again = " ".join([str(config_path), *(f"--set {item}" for item in overrides)])
+    with _one_line_errors(out, hint=f"continue with: turnover run {again} --out {out} --resume"):
+        config: Any = config_path
+        if overrides:
+            base = Config.from_toml(config_path)
+            try:
+                config = base.with_values(parse_overrides(overrides))
+            except ConfigError as e:
+                message = str(e)
+                raise ConfigError(
+                    message if message.startswith("--set") else f"--set {e}"
+                ) from None
         run(
-            config_path,
+            config,
             out,
             seed,
             resume=resume,
@@ -164,6 +183,14 @@ def info(out: Path) -> None:
 @click.option(
     "--resume", is_flag=True, help="Continue the study in DIR: finished runs are skipped."
 )
+@click.option(
+    "--set",
+    "overrides",
+    metavar="KEY=VALUE",
+    multiple=True,
+    help="Override a value of the study file after its scale, e.g. --set model.growth_rate=0.2 "
+    "or --set study.realisations=4 (repeatable); recorded in every run's config.toml.",
+)
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
 def sweep_command(
     study_path: Path,
@@ -172,6 +199,7 @@ def sweep_command(
     workers: int | None,
     scale: str | None,
     resume: bool,
+    overrides: tuple[str, ...],
     quiet: bool,
 ) -> None:
     """Run every realisation of the study STUDY.toml, each a Dask task, into DIR.
@@ -181,12 +209,21 @@ def sweep_command(
     with --resume, which skips finished runs and resumes interrupted ones from their
     checkpoints. See docs/sweeps.md.
     """
+    from turnover.config import parse_overrides
+    from turnover.study import Study
     from turnover.sweep import sweep
 
-    hint = f"continue with: turnover sweep {study_path} --out {out} --resume"
+    again = " ".join([str(study_path), *(f"--set {item}" for item in overrides)])
+    if scale is not None:
+        again += f" --scale {scale}"
+    hint = f"continue with: turnover sweep {again} --out {out} --resume"
     with _one_line_errors(out, hint=hint):
+        study: Any = study_path
+        if overrides:
+            study = Study.from_toml(study_path, scale=scale, overrides=parse_overrides(overrides))
+            scale = None
         result = sweep(
-            study_path,
+            study,
             out,
             scheduler=scheduler,
             workers=workers,

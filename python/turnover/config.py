@@ -25,13 +25,19 @@ from __future__ import annotations
 
 import copy
 import os
-from collections.abc import Mapping
+import sys
+from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
 from turnover import _core
 from turnover._core import ConfigError
 from turnover._files import read_text
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - Python 3.10
+    import tomli as tomllib
 
 
 class Config:
@@ -151,6 +157,31 @@ class Config:
 
 
 _MISSING = object()
+
+
+def parse_overrides(items: Iterable[str]) -> dict[str, Any]:
+    """``KEY=VALUE`` strings (``turnover run --set``) as a dict of dotted keys and values.
+
+    VALUE is read as a TOML value (``0.2``, ``1e3``, ``true``, ``[20.0, 20.0]``,
+    ``"disk"``); what is not one is taken as a string (``geometry.kind=disk``). The values
+    are validated where they are used (`Config.with_values`), like the file's. Raises
+    ConfigError for an item without ``=`` or with an empty key, or a key given twice.
+    """
+    out: dict[str, Any] = {}
+    for item in items:
+        key, sep, text = item.partition("=")
+        key, text = key.strip(), text.strip()
+        if not sep or not key or not text:
+            raise ConfigError(
+                f"--set {item!r}: allowed KEY=VALUE with a dotted key, e.g. model.growth_rate=0.2"
+            )
+        if key in out:
+            raise ConfigError(f"--set {key}: given twice")
+        try:
+            out[key] = tomllib.loads(f"v = {text}")["v"]
+        except tomllib.TOMLDecodeError:
+            out[key] = text
+    return out
 
 
 def _config_from_dict(data: dict[str, Any]) -> Config:

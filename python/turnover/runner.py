@@ -775,14 +775,13 @@ def recovery_hint(status: dict[str, Any], config: Config) -> str:
     if "max_cells" in error:
         limit = int(config.run["max_cells"])
         return (
-            f"raise run.max_cells (now {limit}) in the config if this size is wanted, then "
-            "--resume; resuming unchanged fails at the same step"
+            f"raise run.max_cells (now {limit}) if this size is wanted: --resume --set "
+            f"run.max_cells={10 * limit}; resuming unchanged fails at the same step"
         )
     dt = float(config.dt)
     return (
-        f"resume with a smaller dt (now {dt:g}; e.g. dt = {dt / 2:g} in the config, then "
-        "--resume): the run continues from its last good checkpoint with the new dt; "
-        "resuming unchanged fails at the same step"
+        f"resume with a smaller dt (now {dt:g}): --resume --set dt={dt / 2:g} continues from "
+        "the last good checkpoint; resuming unchanged fails at the same step"
     )
 
 

@@ -36,7 +36,7 @@ from typing import Any, Literal
 
 from turnover._core import ConfigError
 from turnover._files import read_text
-from turnover.config import Config
+from turnover.config import Config, _set_path
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -157,12 +157,22 @@ class Study:
         self.text = text
         self.source = source
         self.points = points
+        #: The ``--set`` values applied on top of the file (key: value), for provenance.
+        self.overrides: dict[str, Any] = {}
 
     @classmethod
-    def from_toml(cls, path: str | os.PathLike[str], *, scale: str | None = None) -> Study:
+    def from_toml(
+        cls,
+        path: str | os.PathLike[str],
+        *,
+        scale: str | None = None,
+        overrides: Mapping[str, Any] | None = None,
+    ) -> Study:
         path = Path(path)
         text = read_text(path, StudyError, "study file")
-        return cls.from_toml_text(text, source=str(path), scale=scale, default_name=path.stem)
+        return cls.from_toml_text(
+            text, source=str(path), scale=scale, default_name=path.stem, overrides=overrides
+        )
 
     @classmethod
     def from_toml_text(
@@ -172,12 +182,23 @@ class Study:
         *,
         scale: str | None = None,
         default_name: str = "study",
+        overrides: Mapping[str, Any] | None = None,
     ) -> Study:
+        """`overrides` (``turnover sweep --set``): dotted keys of the study file and their
+        values, set after the scale's values (``model.growth_rate``, ``study.realisations``)
+        and validated as the file's."""
         try:
             document = tomllib.loads(text)
         except tomllib.TOMLDecodeError as e:
             raise StudyError(f"{source}: not valid TOML ({e})") from None
-        return _build(document, text=text, source=source, scale=scale, default_name=default_name)
+        return _build(
+            document,
+            text=text,
+            source=source,
+            scale=scale,
+            default_name=default_name,
+            overrides=dict(overrides or {}),
+        )
 
     # --- the runs --------------------------------------------------------------------------
 
@@ -239,9 +260,11 @@ def _build(
     source: str,
     scale: str | None,
     default_name: str,
+    overrides: dict[str, Any] | None = None,
 ) -> Study:
     def fail(message: str) -> StudyError:
-        return StudyError(f"{source}: {message}")
+        where = f"{source} with --set {', '.join(overrides)}" if overrides else source
+        return StudyError(f"{where}: {message}")
 
     study_table = document.get("study")
     if not isinstance(study_table, dict):
@@ -252,6 +275,13 @@ def _build(
     if chosen not in SCALES:
         raise fail(f"study.scale = {chosen!r}: allowed {' or '.join(map(repr, SCALES))}")
     document = _apply_scale(document, chosen, fail)
+    for dotted, value in (overrides or {}).items():
+        if dotted.split(".")[0] == "scale":
+            raise fail(f"{dotted}: the scale is chosen with --scale, not --set")
+        try:
+            _set_path(document, dotted, copy.deepcopy(value))
+        except ConfigError as e:
+            raise fail(str(e)) from None
 
     study = document["study"]
     unknown = sorted(set(study) - set(STUDY_KEYS))
@@ -323,9 +353,11 @@ def _build(
             f"two state points have the label {duplicate!r}: a sweep axis has two values that "
             "the config resolves to the same value"
         )
-    return Study(
+    result = Study(
         name=name, seed=int(seed), scale=chosen, text=text, source=source, points=tuple(points)
     )
+    result.overrides = dict(overrides or {})
+    return result
 
 
 def _apply_scale(document: dict[str, Any], scale: str, fail: Any) -> dict[str, Any]:

@@ -466,6 +466,7 @@ def _new_index(study: Study) -> dict[str, Any]:
         "name": study.name,
         "seed": study.seed,
         "scale": study.scale,
+        **({"set": study.overrides} if study.overrides else {}),
         "created": now(),
         "points": points,
         "runs": runs,
