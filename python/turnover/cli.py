@@ -6,6 +6,7 @@
     turnover info DIR
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
                    [--resume] [--set KEY=VALUE]... [--quiet]
+    turnover sweep STUDY.toml --dry-run [--scale S] [--set KEY=VALUE]...
     turnover demo --out DIR [--study FILE]... [--scale S] [--workers N] [--overwrite]
     turnover figures STUDY_DIR... --out DIR [--select KEY=VALUE]... [--pid-permutations N]
                      [--pid-times N] [--overwrite]
@@ -157,9 +158,10 @@ def info(out: Path) -> None:
 @click.option(
     "--out",
     "out",
-    required=True,
+    default=None,
     type=click.Path(file_okay=False, path_type=Path),
-    help="Study directory: study.toml, index.json, runs/<point>/<realisation>/.",
+    help="Study directory: study.toml, index.json, runs/<point>/<realisation>/ "
+    "(not needed with --dry-run).",
 )
 @click.option(
     "--scheduler",
@@ -191,15 +193,23 @@ def info(out: Path) -> None:
     help="Override a value of the study file after its scale, e.g. --set model.growth_rate=0.2 "
     "or --set study.realisations=4 (repeatable); recorded in every run's config.toml.",
 )
+@click.option(
+    "--dry-run",
+    "dry_run",
+    is_flag=True,
+    help="Validate the study, list its state points and runs and estimate the core-hours "
+    "from a short timed run of a small system; run and write nothing.",
+)
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
 def sweep_command(
     study_path: Path,
-    out: Path,
+    out: Path | None,
     scheduler: str | None,
     workers: int | None,
     scale: str | None,
     resume: bool,
     overrides: tuple[str, ...],
+    dry_run: bool,
     quiet: bool,
 ) -> None:
     """Run every realisation of the study STUDY.toml, each a Dask task, into DIR.
@@ -213,6 +223,15 @@ def sweep_command(
     from turnover.study import Study
     from turnover.sweep import sweep
 
+    if dry_run:
+        from turnover.dryrun import dry_run as plan
+
+        with _one_line_errors(Path("."), hint="check the study file"):
+            study = Study.from_toml(study_path, scale=scale, overrides=parse_overrides(overrides))
+            click.echo(plan(study))
+        return
+    if out is None:
+        raise click.UsageError("Missing option '--out' (needed except with --dry-run).")
     again = " ".join([str(study_path), *(f"--set {item}" for item in overrides)])
     if scale is not None:
         again += f" --scale {scale}"
