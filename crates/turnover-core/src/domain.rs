@@ -1,4 +1,4 @@
-//! The three geometries of the paper (spec section 7): minimum image, wrapping, and the wall.
+//! The three geometries of the paper (docs/model.md, Parameters: `[geometry]`): minimum image, wrapping, and the wall.
 
 use crate::params::{Geometry, GeometryKind};
 

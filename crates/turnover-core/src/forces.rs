@@ -203,79 +203,60 @@ pub fn node_forces(ctx: &ContactContext, nodes: &[Vec2], neighbors: &NeighborLis
         Law { k: p.hertz_stiffness, contact: 2.0 * p.node_radius, k_wall: p.wall_k(), node_radius: p.node_radius };
     let space = Space::of(ctx.domain);
     let vector = ctx.path == KernelPath::Avx2 && ctx.path.is_supported();
+    let job = Job { ctx, law, space, nodes, neighbors };
     out.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, forces)| {
         let first = chunk * CHUNK;
         match *ctx.domain {
-            Domain::Periodic1D { .. } => {
-                run::<true, false, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
-            }
-            Domain::Periodic2D { .. } => {
-                run::<true, true, false>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
-            }
-            Domain::Disk { .. } => {
-                run::<false, false, true>(ctx, &law, &space, nodes, neighbors, first, forces, vector)
-            }
+            Domain::Periodic1D { .. } => run::<true, false, false>(&job, first, forces, vector),
+            Domain::Periodic2D { .. } => run::<true, true, false>(&job, first, forces, vector),
+            Domain::Disk { .. } => run::<false, false, true>(&job, first, forces, vector),
         }
     });
 }
 
-#[allow(clippy::too_many_arguments)]
+/// What every part of the kernel reads.
+struct Job<'a> {
+    ctx: &'a ContactContext<'a>,
+    law: Law,
+    space: Space,
+    nodes: &'a [Vec2],
+    neighbors: &'a NeighborList,
+}
+
+/// Forces of nodes first .. first + out.len() on the chosen evaluation.
 #[inline(always)]
-fn run<const PX: bool, const PY: bool, const WALL: bool>(
-    ctx: &ContactContext,
-    law: &Law,
-    space: &Space,
-    nodes: &[Vec2],
-    neighbors: &NeighborList,
-    first: usize,
-    out: &mut [Vec2],
-    vector: bool,
-) {
+fn run<const PX: bool, const PY: bool, const WALL: bool>(job: &Job, first: usize, out: &mut [Vec2], vector: bool) {
     #[cfg(target_arch = "x86_64")]
     if vector {
         // SAFETY: `vector` implies that this CPU has AVX2 (checked in `node_forces`).
-        unsafe { avx2::chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out) };
+        unsafe { avx2::chunk::<PX, PY, WALL>(job, first, out) };
         return;
     }
     let _ = vector;
-    chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out);
+    chunk::<PX, PY, WALL>(job, first, out);
 }
 
 /// Forces of nodes first .. first + out.len(), one scalar pair at a time.
 #[inline(always)]
-fn chunk<const PX: bool, const PY: bool, const WALL: bool>(
-    ctx: &ContactContext,
-    law: &Law,
-    space: &Space,
-    nodes: &[Vec2],
-    neighbors: &NeighborList,
-    first: usize,
-    out: &mut [Vec2],
-) {
+fn chunk<const PX: bool, const PY: bool, const WALL: bool>(job: &Job, first: usize, out: &mut [Vec2]) {
     for (offset, f_out) in out.iter_mut().enumerate() {
         let a = first + offset;
         let mut f = [0.0, 0.0];
-        for &b in neighbors.of(a) {
-            let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+        for &b in job.neighbors.of(a) {
+            let p = pair_force::<PX, PY>(job, a, b as usize);
             f[0] += p[0];
             f[1] += p[1];
         }
-        *f_out = finish::<WALL>(ctx, law, space, nodes[a], a, f);
+        *f_out = finish::<WALL>(job, a, f);
     }
 }
 
 /// The force on node a from node b.
 #[inline(always)]
-fn pair_force<const PX: bool, const PY: bool>(
-    ctx: &ContactContext,
-    law: &Law,
-    space: &Space,
-    nodes: &[Vec2],
-    a: usize,
-    b: usize,
-) -> Vec2 {
-    let (x, y) = (nodes[a], nodes[b]);
-    let d = space.image::<PX, PY>([x[0] - y[0], x[1] - y[1]]);
+fn pair_force<const PX: bool, const PY: bool>(job: &Job, a: usize, b: usize) -> Vec2 {
+    let (ctx, law) = (job.ctx, &job.law);
+    let (x, y) = (job.nodes[a], job.nodes[b]);
+    let d = job.space.image::<PX, PY>([x[0] - y[0], x[1] - y[1]]);
     let r2 = d[0] * d[0] + d[1] * d[1];
     let w = ctx.factors.pair_weight(a, b, ctx.params.dead_contact_rule);
     if r2 == 0.0 {
@@ -295,9 +276,10 @@ fn coincident_force(ctx: &ContactContext, law: &Law, a: usize, b: usize, w: f64)
     [m * u[0], m * u[1]]
 }
 
-/// The contact sum of node a plus its wall force.
+/// The contact sum f of node a plus its wall force.
 #[inline(always)]
-fn finish<const WALL: bool>(ctx: &ContactContext, law: &Law, space: &Space, x: Vec2, a: usize, mut f: Vec2) -> Vec2 {
+fn finish<const WALL: bool>(job: &Job, a: usize, mut f: Vec2) -> Vec2 {
+    let (ctx, law, space, x) = (job.ctx, &job.law, &job.space, job.nodes[a]);
     if WALL {
         let rho = (x[0] * x[0] + x[1] * x[1]).sqrt();
         let magnitude = wall_magnitude(law.k_wall, ctx.factors.node_product[a], law.node_radius, space.radius, rho);
@@ -371,7 +353,7 @@ mod avx2 {
 
     use std::arch::x86_64::*;
 
-    use super::{finish, pair_force, ContactContext, Law, NeighborList, Space, Vec2};
+    use super::{finish, pair_force, Job, Vec2};
 
     /// Forces of nodes first .. first + out.len().
     ///
@@ -379,20 +361,17 @@ mod avx2 {
     /// The CPU must support AVX2.
     #[target_feature(enable = "avx2")]
     pub(super) unsafe fn chunk<const PX: bool, const PY: bool, const WALL: bool>(
-        ctx: &ContactContext,
-        law: &Law,
-        space: &Space,
-        nodes: &[Vec2],
-        neighbors: &NeighborList,
+        job: &Job,
         first: usize,
         out: &mut [Vec2],
     ) {
+        let (ctx, law, space, nodes, neighbors) = (job.ctx, &job.law, &job.space, job.nodes, job.neighbors);
         let weight = &ctx.factors.node_product;
         // the list's entries are below its node count (`NeighborList::build`), which makes
         // every load below in bounds
         assert!(weight.len() == nodes.len() && neighbors.node_count() == nodes.len());
         if !space.one_shift || ctx.params.dead_contact_rule != crate::params::DeadContactRule::Product {
-            return super::chunk::<PX, PY, WALL>(ctx, law, space, nodes, neighbors, first, out);
+            return super::chunk::<PX, PY, WALL>(job, first, out);
         }
         let base = nodes.as_ptr() as *const f64;
         let k = _mm256_set1_pd(law.k);
@@ -410,7 +389,7 @@ mod avx2 {
                 if q.len() <= 2 {
                     // one or two pairs left: cheaper in scalar code, with the same bits
                     for &b in q {
-                        let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+                        let p = pair_force::<PX, PY>(job, a, b as usize);
                         f = _mm_add_pd(f, _mm_loadu_pd(p.as_ptr()));
                     }
                     continue;
@@ -440,7 +419,7 @@ mod avx2 {
                     let mut acc = [0.0; 2];
                     _mm_storeu_pd(acc.as_mut_ptr(), f);
                     for &b in q {
-                        let p = pair_force::<PX, PY>(ctx, law, space, nodes, a, b as usize);
+                        let p = pair_force::<PX, PY>(job, a, b as usize);
                         acc = [acc[0] + p[0], acc[1] + p[1]];
                     }
                     f = _mm_loadu_pd(acc.as_ptr());
@@ -475,7 +454,7 @@ mod avx2 {
             }
             let mut sum = [0.0; 2];
             _mm_storeu_pd(sum.as_mut_ptr(), f);
-            *f_out = finish::<WALL>(ctx, law, space, x, a, sum);
+            *f_out = finish::<WALL>(job, a, sum);
         }
     }
 

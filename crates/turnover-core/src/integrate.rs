@@ -1,5 +1,5 @@
 //! Overdamped equations of motion in the generalised coordinates (c, phi, b) of each cell and
-//! their explicit Euler step (spec section 4): the one place where positions advance.
+//! their explicit Euler step (docs/model.md, Equations of motion): the one place where positions advance.
 
 use std::f64::consts::PI;
 
@@ -10,7 +10,7 @@ use crate::params::ModelParams;
 
 const CHUNK: usize = 512;
 
-/// Mobilities (spec 4): mu_par, mu_perp, mu_b and mu_phi(b).
+/// Mobilities (docs/model.md, Equations of motion): mu_par, mu_perp, mu_b and mu_phi(b).
 #[derive(Clone, Copy, Debug)]
 pub struct Mobility {
     pub parallel: f64,

@@ -3,7 +3,7 @@
 //! non-linear backbone, overdamped dynamics, pressure-regulated growth, division, death at a
 //! constant rate and degradation of dead cells, in a 1D ring, a 2D periodic box or a disk.
 //!
-//! The model is specified in `docs/model-spec.md`; every function cites its section.
+//! The model is specified in `docs/model.md`; the code cites its sections.
 
 // Structure-of-arrays code reads best indexing several arrays by one cell index.
 #![allow(clippy::needless_range_loop)]
@@ -12,6 +12,7 @@ pub mod checkpoint;
 pub mod domain;
 pub mod error;
 pub mod forces;
+mod init;
 pub mod integrate;
 pub mod lifecycle;
 pub mod neighbors;

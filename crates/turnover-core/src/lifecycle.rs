@@ -1,9 +1,17 @@
-//! The cell cycle as functions of the model (spec sections 3.2, 5, 6): node weight w(g), growth
+//! The cell cycle as functions of the model (docs/model.md: Contact force, Growth, Death, Degradation): node weight w(g), growth
 //! regulation G(F), degradation scale S(E, g_deg) and effective degradation rate k_deg(E),
-//! with the two errata of the paper corrected (spec 6.2, 6.3).
+//! with the two errata of the paper corrected (docs/model.md, Degradation); and the events of
+//! the cell cycle at the end of a step: growth, death, division, removal, relabelling.
 
-/// Node weight ("softness factor") w(g) = w0 + (1 - w0) g, spec 3.2 \[PROPOSED\]. With w0 = 1/2 a
-/// dividing cell's neighbours and its two daughters feel continuous forces (spec Q4).
+use rayon::prelude::*;
+
+use crate::domain::Domain;
+use crate::params::{Config, InitProtocol};
+use crate::rng::{self, Purpose};
+use crate::state::{Cell, Cells};
+
+/// Node weight ("softness factor") w(g) = w0 + (1 - w0) g, docs/model.md, Contact force \[PROPOSED\]. With w0 = 1/2 a
+/// dividing cell's neighbours and its two daughters feel continuous forces (docs/model.md, Contact force).
 #[inline]
 pub fn node_weight(g: f64, weight_at_birth: f64) -> f64 {
     weight_at_birth + (1.0 - weight_at_birth) * g
@@ -63,7 +71,7 @@ impl Degradation {
     }
 }
 
-/// k_deg(E) = -E / (T_deg ln(s + (1 - s) e^{-E})), spec 6.3 with threshold s = 0.1: the inverse
+/// k_deg(E) = -E / (T_deg ln(s + (1 - s) e^{-E})), docs/model.md (Degradation) with threshold s = 0.1: the inverse
 /// time from death to S = s. The paper's Eq. (4) lacks the minus sign (erratum: it would be
 /// negative for every E != 0). Limits: 1/((1 - s) T_deg) at E = 0, 1/T_deg at E = -inf,
 /// +inf at E = +inf.
@@ -81,6 +89,190 @@ pub fn degradation_rate(e: f64, degradation_time: f64, threshold: f64) -> f64 {
     // ln(s + (1 - s) e^{-E}), written so that it neither overflows (E << 0) nor cancels (E ~ 0)
     let log_term = if e > -30.0 { ((1.0 - s) * (-e).exp_m1()).ln_1p() } else { -e + ((1.0 - s) + s * e.exp()).ln() };
     -e / (degradation_time * log_term)
+}
+
+/// The random draws of the cell cycle, each keyed by (seed, purpose, cell id) (decision 0003): a
+/// cell's draws do not depend on anything else that happens in the run.
+#[derive(Clone, Copy)]
+pub(crate) struct Draws<'a> {
+    pub config: &'a Config,
+    pub seed: u64,
+}
+
+impl Draws<'_> {
+    /// A clone index, uniform over the config's clones.
+    pub fn random_clone(&self, purpose: Purpose, id: u64) -> u32 {
+        let n = self.config.clones.len();
+        ((rng::uniform(self.seed, 0, purpose, id) * n as f64) as usize).min(n - 1) as u32
+    }
+
+    /// gamma_i of a newborn: growth_rate (1 + noise u), u uniform in [-1, 1].
+    pub fn newborn_growth_rate(&self, id: u64) -> f64 {
+        let m = &self.config.model;
+        if m.growth_rate_noise == 0.0 {
+            return m.growth_rate;
+        }
+        m.growth_rate * (1.0 + m.growth_rate_noise * (2.0 * rng::uniform(self.seed, 0, Purpose::GrowthRate, id) - 1.0))
+    }
+
+    /// Constant death rate k_death as an exponential lifetime drawn at birth: the first step
+    /// end at or after it is the death step, which has the per-step probability 1 - e^{-k dt}.
+    pub fn lifetime_end(&self, id: u64, birth: f64) -> f64 {
+        let k = self.config.model.death_rate;
+        if k == 0.0 {
+            return f64::INFINITY;
+        }
+        let u = rng::uniform(self.seed, 0, Purpose::Lifetime, id);
+        birth - (1.0 - u).ln() / k
+    }
+
+    /// Death time of a cell alive at `t` whose birth is unknown (death is memoryless).
+    pub fn remaining_lifetime_end(&self, id: u64, t: f64) -> f64 {
+        let k = self.config.model.death_rate;
+        if k == 0.0 {
+            return f64::INFINITY;
+        }
+        let u = rng::uniform(self.seed, t.to_bits(), Purpose::RestartLifetime, id);
+        t - (1.0 - u).ln() / k
+    }
+}
+
+/// Cells per parallel task (fixed, so that results never depend on thread count).
+const CHUNK: usize = 512;
+
+/// Growth, death, division and removal at the end of a step (docs/model.md, Order of
+/// operations), given each cell's backbone force of the step; if cells were added or removed,
+/// the node each new node comes from (`NeighborList::carry_over`).
+pub(crate) fn end_of_step(
+    cells: &mut Cells,
+    backbone: &[f64],
+    draws: Draws,
+    domain: &Domain,
+    next_id: &mut u64,
+    t_next: f64,
+) -> Option<Vec<u32>> {
+    let m = &draws.config.model;
+    let dt = draws.config.dt;
+    let c = &mut *cells;
+    let (rate, scheduled) = (&c.growth_rate, &c.scheduled_death);
+    c.growth_progress
+        .par_chunks_mut(CHUNK)
+        .zip(c.alive.par_chunks_mut(CHUNK))
+        .zip(c.death_time.par_chunks_mut(CHUNK))
+        .enumerate()
+        .for_each(|(chunk, ((g, alive), death))| {
+            for k in 0..g.len() {
+                let i = chunk * CHUNK + k;
+                if alive[k] {
+                    g[k] += dt * rate[i] * growth_regulation(backbone[i], m.stall_force, m.growth_steepness);
+                    if scheduled[i] <= t_next {
+                        alive[k] = false;
+                        death[k] = t_next;
+                    }
+                }
+            }
+        });
+    let n0 = cells.len();
+    let mut mothers = Vec::new();
+    for i in 0..n0 {
+        if cells.alive[i] && cells.growth_progress[i] >= 1.0 {
+            divide(cells, i, t_next, draws, domain, next_id);
+            mothers.push(i);
+        }
+    }
+    let limit = m.degradation_time - 0.5 * dt;
+    let c = &*cells;
+    let expired = |i: usize| !c.alive[i] && t_next - c.death_time[i] >= limit;
+    let keep: Option<Vec<bool>> = (0..c.len()).any(expired).then(|| (0..c.len()).map(|i| !expired(i)).collect());
+    if mothers.is_empty() && keep.is_none() {
+        return None;
+    }
+    // daughter P of mother i has both nodes at the mother's node P (2i), daughter N at 2i + 1
+    let mut source: Vec<u32> = (0..2 * n0 as u32).collect();
+    for &i in &mothers {
+        source[2 * i + 1] = 2 * i as u32;
+    }
+    source.extend(mothers.iter().flat_map(|&i| [2 * i as u32 + 1; 2]));
+    if let Some(keep) = keep {
+        cells.retain(&keep);
+        let mut k = keep.iter().flat_map(|&x| [x, x]);
+        source.retain(|_| k.next().unwrap());
+    }
+    Some(source)
+}
+
+/// Division at g >= 1 (docs/model.md, Division): two daughters at the mother's node positions,
+/// b = 0, g = g_mother - 1, the mother's orientation; daughter P takes the mother's slot.
+fn divide(cells: &mut Cells, i: usize, t: f64, draws: Draws, domain: &Domain, next_id: &mut u64) {
+    let one_d = domain.is_1d();
+    let cfg = draws.config;
+    let mother = cells.get(i);
+    let nodes = cells.nodes_of(i, one_d);
+    let inherit = t >= 0.0 || cfg.init.protocol == InitProtocol::Relabel;
+    for (k, x) in nodes.into_iter().enumerate() {
+        let id = *next_id;
+        *next_id += 1;
+        let m = &cfg.model;
+        let mut angle = mother.angle;
+        if m.division_angle_noise > 0.0 && !one_d {
+            angle += m.division_angle_noise * (2.0 * rng::uniform(draws.seed, 0, Purpose::DivisionAngle, id) - 1.0);
+        }
+        let daughter = Cell {
+            id,
+            parent: mother.id as i64,
+            clone: if inherit { mother.clone } else { draws.random_clone(Purpose::Label, id) },
+            center: domain.wrap(x),
+            angle,
+            separation: 0.0,
+            growth_progress: mother.growth_progress - 1.0,
+            growth_rate: draws.newborn_growth_rate(id),
+            alive: true,
+            death_time: f64::NAN,
+            scheduled_death: draws.lifetime_end(id, t),
+        };
+        if k == 0 {
+            cells.set(i, daughter);
+        } else {
+            cells.push(daughter);
+        }
+    }
+}
+
+/// Protocol "relabel": every cell gets a random clone at t = 0.
+pub(crate) fn relabel_all(cells: &mut Cells, draws: Draws) {
+    for i in 0..cells.len() {
+        cells.clone[i] = draws.random_clone(Purpose::Relabel, cells.id[i]);
+    }
+}
+
+/// S(E, .) of each clone (by index) and of the equilibration's E.
+#[derive(Clone, Debug)]
+pub(crate) struct Degradations {
+    clone: Vec<Degradation>,
+    equilibration: Degradation,
+}
+
+impl Degradations {
+    pub fn of(cfg: &Config) -> Self {
+        Degradations {
+            clone: cfg.clones.iter().map(|c| Degradation::new(c.degradation_factor)).collect(),
+            equilibration: Degradation::new(cfg.init.equilibration_degradation_factor),
+        }
+    }
+
+    /// S_i at time t (1 while alive); under protocol "relabel" every cell has E =
+    /// init.equilibration_degradation_factor during t < 0.
+    pub fn scale_at(&self, cfg: &Config, cells: &Cells, i: usize, t: f64) -> f64 {
+        if cells.alive[i] {
+            return 1.0;
+        }
+        let d = if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 {
+            &self.equilibration
+        } else {
+            &self.clone[cells.clone[i] as usize]
+        };
+        d.scale((t - cells.death_time[i]) / cfg.model.degradation_time)
+    }
 }
 
 #[cfg(test)]
@@ -144,7 +336,7 @@ mod tests {
     #[test]
     fn growth_regulation_values() {
         assert_eq!(growth_regulation(3.16, 3.16, 5.0), 0.5);
-        // spec 5.1: G(0.8 F_s) = 0.921, G(0.9 F_s) = 0.760, G(1.1 F_s) = 0.240, G(1.2 F_s) = 0.079
+        // docs/model.md, Growth: G(0.8 F_s) = 0.921, G(0.9 F_s) = 0.760, G(1.1 F_s) = 0.240, G(1.2 F_s) = 0.079
         for (x, g) in [(0.8, 0.921), (0.9, 0.760), (1.1, 0.240), (1.2, 0.079)] {
             assert!((growth_regulation(x * 3.16, 3.16, 5.0) - g).abs() < 5e-4, "G({x} F_s)");
         }

@@ -18,8 +18,10 @@ const CHUNK: usize = 1024;
 /// the margin covers round-off in the summed bounds and in the node positions.
 const DRIFT_MARGIN: f64 = 0.99;
 
+/// Square bins of side >= `cutoff` over the domain (periodic axes wrap, the disk's edge bins
+/// take anything beyond them): the neighbourhood of a point is its bin and the adjacent ones.
 #[derive(Clone, Debug)]
-struct Grid {
+pub(crate) struct Grid {
     origin: Vec2,
     width: Vec2,
     counts: [usize; 2],
@@ -27,7 +29,7 @@ struct Grid {
 }
 
 impl Grid {
-    fn new(domain: &Domain, cutoff: f64) -> Grid {
+    pub(crate) fn new(domain: &Domain, cutoff: f64) -> Grid {
         let periodic_axis = |len: f64| {
             let n = ((len / cutoff).floor() as usize).max(1);
             (len / n as f64, n)
@@ -53,6 +55,11 @@ impl Grid {
         }
     }
 
+    /// Number of bins.
+    pub(crate) fn len(&self) -> usize {
+        self.counts[0] * self.counts[1]
+    }
+
     fn axis_index(&self, x: f64, a: usize) -> usize {
         let k = ((x - self.origin[a]) / self.width[a]).floor();
         let n = self.counts[a] as i64;
@@ -60,16 +67,17 @@ impl Grid {
         k as usize
     }
 
-    fn cell_of(&self, x: Vec2) -> [usize; 2] {
+    /// The bin of a wrapped position.
+    pub(crate) fn cell_of(&self, x: Vec2) -> [usize; 2] {
         [self.axis_index(x[0], 0), if self.counts[1] > 1 { self.axis_index(x[1], 1) } else { 0 }]
     }
 
-    fn flat(&self, c: [usize; 2]) -> usize {
+    pub(crate) fn flat(&self, c: [usize; 2]) -> usize {
         c[1] * self.counts[0] + c[0]
     }
 
     /// The (up to 9) bins adjacent to c, each once.
-    fn adjacent(&self, c: [usize; 2], out: &mut Vec<usize>) {
+    pub(crate) fn adjacent(&self, c: [usize; 2], out: &mut Vec<usize>) {
         out.clear();
         let dy_range: &[i64] = if self.counts[1] > 1 { &[-1, 0, 1] } else { &[0] };
         for &dy in dy_range {
@@ -262,7 +270,7 @@ impl NeighborList {
 
     fn build(&mut self, nodes: &[Vec2], domain: &Domain) {
         let grid = Grid::new(domain, self.cutoff);
-        let n_bins = grid.counts[0] * grid.counts[1];
+        let n_bins = grid.len();
         // counting sort of nodes into bins; stable, so each bin lists nodes in ascending order
         let bin_of: Vec<usize> = nodes.par_iter().map(|&x| grid.flat(grid.cell_of(domain.wrap(x)))).collect();
         let mut bin_start = vec![0usize; n_bins + 1];

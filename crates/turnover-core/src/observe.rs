@@ -1,4 +1,4 @@
-//! Reductions of the current state to what the paper measures (spec section 9): counts per
+//! Reductions of the current state to what the paper measures (docs/output.md, observables.nc): counts per
 //! clone, backbone-force pressure, virial tensors, the wall's force, and per equal-area annulus
 //! of the disk the area-weighted counts, virial and nematic order.
 //!
@@ -227,7 +227,7 @@ mod tests {
         }
         assert_eq!(edges[0], 0.0);
         assert_eq!(edges[10], 25.0);
-        assert!((edges[9] - 23.717).abs() < 1e-3, "spec: outermost annulus [23.72, 25]");
+        assert!((edges[9] - 23.717).abs() < 1e-3, "the paper's outermost annulus [23.72, 25]");
     }
 
     #[test]

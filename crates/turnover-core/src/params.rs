@@ -1,5 +1,5 @@
 //! Configuration: every parameter with its default (the one place defaults live) and its
-//! validation. Names follow the "Names" table of `docs/model-spec.md`; sources are given per
+//! validation. Names and defaults are those of docs/model.md, Parameters; sources are given per
 //! field as \[SEED\] (paper), \[INFERRED\], \[INPARTS\] or \[PROPOSED\] (a documented choice).
 
 use std::collections::BTreeMap;
@@ -13,8 +13,8 @@ use crate::error::ConfigError;
 #[serde(deny_unknown_fields, default)]
 pub struct Config {
     /// Time step dt of the explicit Euler integrator: 2e-3, the largest step with no measurable
-    /// effect on homeostasis and competition (docs/performance.md, decision 0012); the spec's
-    /// and InPartS' 1e-3 \[INPARTS default of `evolve!`\] is what the paper's study files set.
+    /// effect on homeostasis and competition (docs/performance.md, decision 0012); the
+    /// reference's and InPartS' 1e-3 (docs/model.md, Parameters) is what the paper's study files set.
     pub dt: f64,
     /// Worker threads for the force and move loops; 0 = all cores. Never changes results.
     pub threads: usize,
@@ -80,7 +80,7 @@ impl Default for Geometry {
 #[serde(deny_unknown_fields)]
 pub struct CloneSpec {
     pub name: String,
-    /// E of S(E, g_deg); +inf and -inf are the limits of spec 6.2.
+    /// E of S(E, g_deg); +inf and -inf are the limits of docs/model.md, Degradation.
     pub degradation_factor: f64,
 }
 
@@ -92,7 +92,7 @@ pub enum DeadContactRule {
     Min,
 }
 
-/// Model parameters (spec sections 3 to 6 and the parameter table, section 10).
+/// Model parameters (docs/model.md, from Contact force to Degradation, and Parameters).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModelParams {
@@ -180,7 +180,7 @@ impl ModelParams {
     }
 }
 
-/// Initialisation protocol (spec section 8) \[PROPOSED\].
+/// Initialisation protocol (docs/model.md, Initialisation) \[PROPOSED\].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum InitProtocol {
@@ -238,7 +238,7 @@ impl Default for NeighborParams {
     }
 }
 
-/// What is recorded and how often (spec section 9). Used by the run driver; the engine reads
+/// What is recorded and how often (docs/output.md). Used by the run driver; the engine reads
 /// `annulus_count`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]

@@ -1,4 +1,4 @@
-//! Exact geometry of the cell shape, the union of two disks of radius R (spec 2 and 9): its area
+//! Exact geometry of the cell shape, the union of two disks of radius R (docs/model.md, Cell state): its area
 //! and the area of its intersection with a disk about the origin, from which the equal-area
 //! annulus weights w_ik = |cell_i ∩ annulus_k| / |cell_i| follow.
 //!
@@ -130,8 +130,8 @@ mod tests {
     use super::*;
 
     #[test]
-    fn areas_of_the_spec() {
-        // spec section 2: A(0) = 0.785, A(0.5) = 1.264, A(1) = 1.571
+    fn areas_of_the_model_reference() {
+        // docs/model.md, Cell state: A(0) = 0.785, A(0.5) = 1.264, A(1) = 1.571
         assert!((cell_area(0.5, 0.0) - PI / 4.0).abs() < 1e-12);
         assert!((cell_area(0.5, 0.5) - 1.264).abs() < 5e-4);
         assert!((cell_area(0.5, 1.0) - PI / 2.0).abs() < 1e-12);

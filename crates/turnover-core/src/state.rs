@@ -1,4 +1,4 @@
-//! Structure-of-arrays state, one row per cell (spec section 2; mirrors the InPartS DiskCell
+//! Structure-of-arrays state, one row per cell (docs/model.md, Cell state; mirrors the InPartS DiskCell
 //! fields). Node positions are derived: x_P = c + (b/2) e, x_N = c - (b/2) e.
 
 use serde::{Deserialize, Serialize};

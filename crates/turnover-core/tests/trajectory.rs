@@ -1,5 +1,5 @@
 //! Whole steps: the engine against the reference step, thread-count and checkpoint
-//! bit-identity, division continuity (spec Q4), blow-up detection.
+//! bit-identity, division continuity (docs/model.md, Contact force), blow-up detection.
 
 mod common;
 

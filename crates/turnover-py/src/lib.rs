@@ -149,28 +149,28 @@ fn config_to_toml(data: &Bound<'_, PyAny>) -> PyResult<String> {
     Ok(parse_config(data)?.to_toml())
 }
 
-/// S(E, g_deg): degradation scale of a dead cell, spec 6.2 (corrected formula); E may be +-inf.
+/// S(E, g_deg): degradation scale of a dead cell, docs/model.md, Degradation (the paper's Eq. (3) corrected); E may be +-inf.
 #[pyfunction]
 #[pyo3(signature = (e, g))]
 fn degradation_scale(e: f64, g: f64) -> f64 {
     lifecycle::degradation_scale(e, g)
 }
 
-/// k_deg(E): effective degradation rate, spec 6.3 (corrected sign); +inf for E = +inf.
+/// k_deg(E): effective degradation rate, docs/model.md, Degradation (the paper's Eq. (4) corrected); +inf for E = +inf.
 #[pyfunction]
 #[pyo3(signature = (e, degradation_time = 10.0, threshold = 0.1))]
 fn degradation_rate(e: f64, degradation_time: f64, threshold: f64) -> f64 {
     lifecycle::degradation_rate(e, degradation_time, threshold)
 }
 
-/// G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), paper Eq. (2), spec 5.
+/// G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), paper Eq. (2), docs/model.md, Growth.
 #[pyfunction]
 #[pyo3(signature = (force, stall_force = 3.16, steepness = 5.0))]
 fn growth_regulation(force: f64, stall_force: f64, steepness: f64) -> f64 {
     lifecycle::growth_regulation(force, stall_force, steepness)
 }
 
-/// w(g) = w0 + (1 - w0) g: node weight (softness factor), spec 3.2.
+/// w(g) = w0 + (1 - w0) g: node weight (softness factor), docs/model.md, Contact force.
 #[pyfunction]
 #[pyo3(signature = (g, weight_at_birth = 0.5))]
 fn node_weight(g: f64, weight_at_birth: f64) -> f64 {

@@ -16,7 +16,7 @@ pub fn config(kind: GeometryKind, size: f64, clones: &[f64]) -> Config {
     };
     let clones =
         clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
-    // the tests count steps at the spec's dt = 1e-3 (the default is 2e-3, decision 0012)
+    // the tests count steps at the reference's dt = 1e-3 (the default is 2e-3, decision 0012)
     Config { geometry, clones, dt: 1e-3, ..Config::default() }
 }
 
@@ -80,7 +80,7 @@ pub fn nodes(cells: &Cells, one_d: bool) -> Vec<Vec2> {
 }
 
 /// Reference external node forces and backbone forces: every pair of nodes of different cells,
-/// straight from spec sections 3.1-3.5 (product rule for dead pairs).
+/// straight from docs/model.md, Contact force to Dead-cell softening (product rule for dead pairs).
 pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, Vec<f64>) {
     let m = &cfg.model;
     let domain = Domain::from_geometry(&cfg.geometry);
@@ -134,7 +134,7 @@ pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, V
 }
 
 /// One reference step with death_rate = 0 (so no random numbers): Euler move of (c, phi, b),
-/// growth, division, removal, in the order of spec section 4.
+/// growth, division, removal, in the order of docs/model.md, Order of operations per step.
 pub fn reference_step(cfg: &Config, cells: &mut Cells, next_id: &mut u64, time: f64) {
     let m = &cfg.model;
     let domain = Domain::from_geometry(&cfg.geometry);
