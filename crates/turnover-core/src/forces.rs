@@ -23,7 +23,7 @@ const CHUNK: usize = 512;
 pub struct ContactFactors {
     pub weight: Vec<f64>,
     pub scale: Vec<f64>,
-    /// w_i S_i per node (two entries per cell): W_ab = node_product[a] node_product[b] under the
+    /// w_i S_i per node (two entries per cell): W_ab = node_product\[a\] node_product\[b\] under the
     /// product rule, and the factor of a node's wall force.
     pub node_product: Vec<f64>,
 }
