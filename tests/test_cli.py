@@ -561,3 +561,24 @@ def test_sweep_set_overrides_the_study(tmp_path):
     assert "with --set" in bad.output
     assert "model.growth_rat: unknown field" in bad.output
     assert "did you mean `growth_rate`?" in bad.output
+
+
+def test_plot_writes_the_pngs_and_says_when_it_cannot_show(tmp_path, monkeypatch):
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY_TOML)
+    turnover.run(config, tmp_path / "run", final_time=-6.0, progress=False)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(sys, "platform", "linux")
+    result = CliRunner().invoke(main, ["plot", str(tmp_path / "run"), "--show"])
+    assert result.exit_code == 0, result.output
+    plots = tmp_path / "run" / "plots"
+    assert result.stdout.splitlines() == [
+        str(plots / name) for name in ("fitness.png", "counts.png", "last-frame.png")
+    ]
+    assert result.stderr == "--show: no display (DISPLAY is not set); the PNGs above are written\n"
+    for name in ("fitness.png", "counts.png", "last-frame.png"):
+        assert (plots / name).read_bytes().startswith(PNG)
+    missing = CliRunner().invoke(main, ["plot", str(tmp_path / "nosuch")])
+    assert missing.exit_code == 1
+    assert missing.output == f"Error: {tmp_path / 'nosuch'}: no such directory\n"

@@ -120,3 +120,39 @@ def test_save_figure_writes_png_and_pdf(tmp_path):
     path = save_figure(fig, tmp_path / "f.png", pdf=True)
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert (tmp_path / "f.pdf").read_bytes()[:4] == b"%PDF"
+
+
+def test_clone_counts(tmp_path):
+    from turnover.plot import clone_counts
+
+    times = np.linspace(-10, 20, 31)
+    alive = np.stack([np.full(31, 40.0), np.linspace(10, 30, 31)], axis=1)
+    dead = alive * 0.1
+    path = clone_counts(times, alive, dead, ["H", "L"], tmp_path / "counts.png")
+    image = imread(path)
+    assert pixels_near(image, clone_color(0)) > 50
+    assert pixels_near(image, clone_color(1)) > 50
+
+
+def test_run_figures_draw_one_run_directory(tmp_path):
+    """`turnover plot`: fitness, counts and the last frame of a run, from its files; without
+    a trajectory the last frame is the last checkpoint's."""
+    import turnover
+    from conftest import TINY_TOML
+    from turnover.plot import run_figures
+
+    config = tmp_path / "tiny.toml"
+    config.write_text(TINY_TOML)
+    run = turnover.run(config, tmp_path / "run", final_time=-6.0, progress=False)
+    written = run_figures(run)
+    assert [p.name for p in written] == ["fitness.png", "counts.png", "last-frame.png"]
+    assert all(p.parent == run / "plots" for p in written)
+    for p in written:
+        assert imread(p).shape[0] > 300
+    bare = Config.from_toml(config).with_values({"observe.snapshot_every": 0.0})
+    other = turnover.run(bare, tmp_path / "bare", final_time=-8.0, progress=False)
+    written = run_figures(other, tmp_path / "figs")
+    assert [p.name for p in written] == ["fitness.png", "counts.png", "last-frame.png"]
+    assert all(p.parent == tmp_path / "figs" for p in written)
+    with pytest.raises(turnover.RunDirectoryError, match="not a turnover run directory"):
+        run_figures(tmp_path / "figs")

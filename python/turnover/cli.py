@@ -4,6 +4,7 @@
     turnover run CONFIG.toml --out DIR [--seed N] [--resume] [--overwrite] [--final-time T]
                  [--set KEY=VALUE]... [--quiet]
     turnover info DIR
+    turnover plot RUN_DIR [--out DIR] [--show]
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
                    [--resume] [--set KEY=VALUE]... [--quiet]
     turnover sweep STUDY.toml --dry-run [--scale S] [--set KEY=VALUE]...
@@ -41,6 +42,7 @@ def main() -> None:
     turnover demo --out demo-output          the whole chain at quick scale (minutes)
     turnover run CONFIG.toml --out DIR        one realisation into a run directory
     turnover info DIR                         what a run or study directory holds
+    turnover plot RUN_DIR                     fitness, counts and the last frame (PNG)
     turnover sweep STUDY.toml --out DIR       every realisation of a study, on Dask
     turnover figures STUDY_DIR... --out DIR   the paper's figures from saved studies
 
@@ -151,6 +153,68 @@ def info(out: Path) -> None:
             click.echo(format_study_info(out, describe_study(out)))
         else:
             click.echo(format_info(out, describe(out)))
+
+
+@main.command("plot", short_help="Draw fitness, counts and the last frame of one run.")
+@click.argument("run_dir", metavar="RUN_DIR", type=click.Path(path_type=Path))
+@click.option(
+    "--out",
+    "out",
+    default=None,
+    type=click.Path(file_okay=False, path_type=Path),
+    help="Directory for the PNGs (default: RUN_DIR/plots).",
+)
+@click.option("--show", is_flag=True, help="Also open the figures in a window (needs a display).")
+def plot_command(run_dir: Path, out: Path | None, show: bool) -> None:
+    """A quick look at the run directory RUN_DIR: fitness.png (each clone's share over time),
+    counts.png (alive and dead cells per clone over time) and last-frame.png (the last
+    trajectory frame, or the last checkpoint), into RUN_DIR/plots or --out DIR. Each call
+    redraws those files. Works on a running run too (it reads the last checkpoint's files).
+    """
+    from turnover.plot import run_figures
+
+    with _one_line_errors(run_dir):
+        written = run_figures(run_dir, out)
+    for path in written:
+        click.echo(str(path))
+    if show:
+        _show(written)
+
+
+def _has_display() -> bool:
+    """Whether a window can open: always on macOS and Windows; on other systems an X11 or
+    Wayland display must be set."""
+    import os
+    import sys
+
+    if sys.platform in ("darwin", "win32"):
+        return True
+    return bool(os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+
+
+def _show(paths: list[Path]) -> None:
+    """Open the PNGs in matplotlib windows, or say why not (the files are written either
+    way)."""
+    if not _has_display():
+        click.echo("--show: no display (DISPLAY is not set); the PNGs above are written", err=True)
+        return
+    import matplotlib.pyplot as plt
+
+    if plt.get_backend().lower() in ("agg", "pdf", "svg", "ps", "cairo", "template"):
+        click.echo(
+            f"--show: matplotlib's backend {plt.get_backend()!r} cannot open a window; the "
+            "PNGs above are written (set MPLBACKEND, e.g. to TkAgg or QtAgg)",
+            err=True,
+        )
+        return
+    for path in paths:
+        image = plt.imread(path)
+        height, width = image.shape[:2]
+        fig = plt.figure(path.name, figsize=(width / 110, height / 110))
+        ax = fig.add_axes((0, 0, 1, 1))
+        ax.imshow(image)
+        ax.set_axis_off()
+    plt.show()
 
 
 @main.command("sweep", short_help="Run every realisation of a study on Dask.")

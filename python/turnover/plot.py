@@ -1,8 +1,9 @@
 """Figures from saved or current data; plotting never runs a simulation.
 
-`snapshot` draws the cells of one `State`; `clone_fractions` the composition over time. Both
-write a PNG and return its path. They use matplotlib's object API (no pyplot), so they change
-no global matplotlib state and work without a display.
+`snapshot` draws the cells of one `State`; `clone_fractions` the composition over time,
+`clone_counts` the cells per clone over time; `run_figures` draws those three for one run
+directory (`turnover plot`). Each writes a PNG and returns its path. They use matplotlib's
+object API (no pyplot), so they change no global matplotlib state and work without a display.
 """
 
 from __future__ import annotations
@@ -354,6 +355,95 @@ def clone_fractions(
     ax.legend(loc="best", fontsize=9)
     ax.grid(alpha=0.3)
     return save_figure(fig, path, dpi)
+
+
+def clone_counts(
+    times: Sequence[float] | npt.ArrayLike,
+    alive: npt.ArrayLike,
+    dead: npt.ArrayLike,
+    clone_names: Sequence[str],
+    path: str | os.PathLike[str],
+    *,
+    dpi: int = 150,
+) -> Path:
+    """Plot each clone's alive cells (solid) and dead cells not yet removed (dotted) over
+    time, and all alive cells (black); `alive` and `dead` are (n_times, n_clones). Shades the
+    equilibration t < 0. Returns `path`."""
+    times = np.asarray(times, dtype=np.float64)
+    alive = np.asarray(alive, dtype=np.float64)
+    dead = np.asarray(dead, dtype=np.float64)
+    fig = Figure(figsize=(8.0, 4.5))
+    ax = fig.add_subplot()
+    if times.size and times.min() < 0:
+        ax.axvspan(times.min(), min(0.0, times.max()), fc="0.9", ec="none", label="equilibration")
+    if len(clone_names) > 1:
+        ax.plot(times, alive.sum(axis=1), color="0.1", lw=1.5, label="alive, all clones")
+    for k, name in enumerate(clone_names):
+        ax.plot(times, alive[:, k], color=clone_color(k), lw=1.5, label=f"{name} alive")
+        ax.plot(times, dead[:, k], color=clone_color(k), lw=1.2, ls=":", label=f"{name} dead")
+    if times.size:
+        ax.set_xlim(times.min(), times.max())
+    ax.set_ylim(bottom=0.0)
+    ax.set_xlabel("time t (time units)")
+    ax.set_ylabel("cells")
+    ax.legend(loc="best", fontsize=9)
+    ax.grid(alpha=0.3)
+    return save_figure(fig, path, dpi)
+
+
+def run_figures(
+    run_dir: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
+) -> list[Path]:
+    """A quick look at one run directory (`turnover plot`): ``fitness.png`` (each clone's
+    N_clone / N^t over time; runs with two or more clones), ``counts.png`` (alive and dead
+    cells per clone over time) and ``last-frame.png`` (the last trajectory frame, or the last
+    checkpoint's cells without a trajectory), written into `out` (default ``run_dir/plots``),
+    replacing those three files. Reads saved files only. Returns the paths written."""
+    from turnover.io.observables import read_observables
+    from turnover.io.trajectory import frame_count, read_frame
+    from turnover.runner import CHECKPOINT_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, describe
+    from turnover.simulation import Simulation
+
+    run_dir = Path(run_dir)
+    info = describe(run_dir)  # refuses what is not a run directory
+    config = info["config"]
+    target = run_dir / "plots" if out is None else Path(out)
+    if not (run_dir / OBSERVABLES_FILE).exists():
+        raise FileNotFoundError(f"{run_dir}: no {OBSERVABLES_FILE} yet (the run has not started)")
+    ds = read_observables(run_dir / OBSERVABLES_FILE)
+    names = [str(c["name"]) for c in config.clones]
+    times = ds["time"].values
+    target.mkdir(parents=True, exist_ok=True)
+    written = []
+    if len(names) > 1:
+        written.append(
+            clone_fractions(
+                times,
+                ds["count_total"].values,
+                names,
+                target / "fitness.png",
+                death_rate=float(config.model["death_rate"]),
+            )
+        )
+    written.append(
+        clone_counts(
+            times, ds["count_alive"].values, ds["count_dead"].values, names, target / "counts.png"
+        )
+    )
+    trajectory = run_dir / TRAJECTORY_FILE
+    if trajectory.exists() and frame_count(trajectory) > 0:
+        state, source = read_frame(trajectory, -1), "last frame"
+    elif (run_dir / CHECKPOINT_FILE).exists():
+        state = Simulation.load_checkpoint(run_dir / CHECKPOINT_FILE).state()
+        source = "last checkpoint (no trajectory)"
+    else:
+        return written
+    alive = int(np.count_nonzero(state.alive))
+    title = (
+        f"{run_dir.name}, {source}: t = {state.time:.1f}, {alive} alive, {len(state) - alive} dead"
+    )
+    written.append(snapshot(state, config, target / "last-frame.png", title=title))
+    return written
 
 
 def save_figure(
