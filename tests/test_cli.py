@@ -582,3 +582,31 @@ def test_plot_writes_the_pngs_and_says_when_it_cannot_show(tmp_path, monkeypatch
     missing = CliRunner().invoke(main, ["plot", str(tmp_path / "nosuch")])
     assert missing.exit_code == 1
     assert missing.output == f"Error: {tmp_path / 'nosuch'}: no such directory\n"
+
+
+def test_run_from_a_frame_of_another_run(cli_run, tmp_path):
+    """`turnover run NEW.toml --from RUN_DIR/trajectory.gsd:FRAME`: a full run directory,
+    whose provenance (and `turnover info`) names where it started."""
+    root, source, _ = cli_run
+    frame = f"{source / 'trajectory.gsd'}:2"
+    out = tmp_path / "new"
+    args = ["run", str(root / "tiny.toml"), "--out", str(out), "--from", frame, "--quiet"]
+    args += ["--set", "model.growth_rate=0.2", "--seed", "8"]
+    result = CliRunner().invoke(main, args)
+    assert result.exit_code == 0, result.output
+    assert {p.name for p in out.iterdir()} >= {
+        "config.toml",
+        "observables.nc",
+        "trajectory.gsd",
+        "checkpoint.ckpt",
+        "status.json",
+    }
+    status = json.loads((out / "status.json").read_text())
+    assert status["started_from"]["source"] == frame
+    assert status["start_time"] == -6.0
+    text = CliRunner().invoke(main, ["info", str(out)]).output
+    assert f"started from    {frame}, frame 2 (t = -6)" in text
+    assert "time            from -6 to 10" in text
+    bad = CliRunner().invoke(main, [*args[:4], "--from", str(tmp_path / "none.gsd:1")])
+    assert bad.exit_code == 1
+    assert bad.output == f"Error: --from {tmp_path / 'none.gsd:1'}: no such file or directory\n"

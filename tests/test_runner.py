@@ -517,3 +517,56 @@ def test_a_run_over_max_cells_resumes_with_a_higher_limit(tmp_path, tiny_toml):
     ds = read_observables(out / "observables.nc")
     np.testing.assert_allclose(ds["time"].values, np.arange(-10.0, 10.5, 1.0))
     assert np.all(np.diff(ds["step"].values) == 500)
+
+
+def test_a_run_from_a_checkpoint_or_a_frame_of_another_run(tmp_path, tiny_toml, reference):
+    """`start_from` (`turnover run NEW.toml --from ...`): a full run directory that starts
+    at the saved state with the new parameters and names its source."""
+    new = Config.from_toml(tiny_toml).with_values(
+        {"model.growth_rate": 0.2, "run.final_time": 16.0, "run.seed": 9}
+    )
+    # the reference run's last checkpoint (t = 10)
+    out = turnover.run(new, tmp_path / "from-ckpt", start_from=reference, progress=False)
+    status = json.loads((out / "status.json").read_text())
+    assert status["state"] == "finished"
+    assert status["start_time"] == pytest.approx(10.0)
+    origin = status["started_from"]
+    assert origin["source"] == str(reference)
+    assert origin["file"] == str((reference / "checkpoint.ckpt").resolve())
+    assert origin["time"] == pytest.approx(10.0)
+    assert origin["seed"] == 4
+    ds = read_observables(out / "observables.nc")
+    np.testing.assert_allclose(ds["time"].values, np.arange(10.0, 16.5, 1.0))
+    assert json.loads(ds.attrs["started_from"]) == origin
+    assert Config.from_toml(out / "config.toml").model["growth_rate"] == 0.2
+    first = read_frame(out / "trajectory.gsd", 0)
+    source = turnover.Simulation.load_checkpoint(reference / "checkpoint.ckpt").state()
+    np.testing.assert_array_equal(first.center, source.center)
+    np.testing.assert_array_equal(first.id, source.id)
+    # frame 3 of its trajectory (t = -4)
+    gsd_path = reference / "trajectory.gsd"
+    framed = turnover.run(new, tmp_path / "from-frame", start_from=f"{gsd_path}:3", progress=False)
+    origin = json.loads((framed / "status.json").read_text())["started_from"]
+    assert origin["frame"] == 3
+    assert origin["time"] == pytest.approx(-4.0)
+    np.testing.assert_array_equal(
+        read_frame(framed / "trajectory.gsd", 0).center, read_frame(gsd_path, 3).center
+    )
+    # resuming names the same source, or none; another source is refused
+    turnover.run(
+        new, framed, resume=True, final_time=17.0, start_from=f"{gsd_path}:3", progress=False
+    )
+    assert json.loads((framed / "status.json").read_text())["started_from"] == origin
+    with pytest.raises(RunDirectoryError, match="did not start from"):
+        turnover.run(new, framed, resume=True, start_from=f"{gsd_path}:2", progress=False)
+    for bad, message in [
+        (f"{gsd_path}:x", "the frame must be an integer"),
+        (f"{gsd_path}:99", "cannot be read"),
+        (tmp_path / "nowhere", "no such file or directory"),
+        (tmp_path, "no checkpoint.ckpt in that directory"),
+    ]:
+        with pytest.raises(RunDirectoryError, match=message):
+            turnover.run(new, tmp_path / "bad", start_from=bad, progress=False)
+    with pytest.raises(turnover.ConfigError, match="needs a later final time"):
+        turnover.run(new, tmp_path / "bad", start_from=reference, final_time=8.0, progress=False)
+    assert not (tmp_path / "bad").exists()

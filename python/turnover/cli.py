@@ -2,7 +2,7 @@
 
     turnover --version
     turnover run CONFIG.toml --out DIR [--seed N] [--resume] [--overwrite] [--final-time T]
-                 [--set KEY=VALUE]... [--quiet]
+                 [--set KEY=VALUE]... [--from RUN_DIR | FILE.gsd[:FRAME]] [--quiet]
     turnover info DIR
     turnover plot RUN_DIR [--out DIR] [--show]
     turnover sweep STUDY.toml --out DIR [--scheduler ADDRESS] [--workers N] [--scale S]
@@ -79,6 +79,14 @@ def main() -> None:
     help="Override a config value, e.g. --set model.growth_rate=0.2 (repeatable; VALUE as in "
     "TOML); validated like the file and written into DIR/config.toml.",
 )
+@click.option(
+    "--from",
+    "start_from",
+    metavar="RUN_DIR | FILE.gsd[:FRAME]",
+    default=None,
+    help="Start from a saved state instead of the random fill: a run directory's last "
+    "checkpoint, or a trajectory frame (PATH.gsd:FRAME; the last frame without :FRAME).",
+)
 @click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
 def run_command(
     config_path: Path,
@@ -88,6 +96,7 @@ def run_command(
     overwrite: bool,
     final_time: float | None,
     overrides: tuple[str, ...],
+    start_from: str | None,
     quiet: bool,
 ) -> None:
     """Run one realisation of CONFIG.toml into the directory DIR.
@@ -97,6 +106,10 @@ def run_command(
     observe.checkpoint_every. A killed run continues with --resume; its files then hold the
     same values as an uninterrupted run's. --resume on a missing or empty DIR says so and
     starts a new run (a batch script may always pass --resume).
+
+    --from RUN_DIR starts from the last checkpoint of another run, --from PATH.gsd:FRAME from
+    a trajectory frame, with CONFIG.toml's parameters, at that state's time, up to
+    run.final_time; status.json and observables.nc name the source (started_from).
     """
     from turnover.config import Config, parse_overrides
     from turnover.runner import STATUS_FILE, describe, run
@@ -107,6 +120,8 @@ def run_command(
         what = "no such directory" if not out.exists() else "the directory is empty"
         click.echo(f"nothing to resume in {out} ({what}): starting a new run", err=True)
     again = " ".join([str(config_path), *(f"--set {item}" for item in overrides)])
+    if start_from is not None:
+        again += f" --from {start_from}"
     with _one_line_errors(out, hint=f"continue with: turnover run {again} --out {out} --resume"):
         config: Any = config_path
         if overrides:
@@ -126,6 +141,7 @@ def run_command(
             overwrite=overwrite,
             final_time=final_time,
             progress=not quiet,
+            start_from=start_from,
         )
         if not quiet:
             info = describe(out)
@@ -376,6 +392,10 @@ def format_info(out: Path, info: dict[str, Any]) -> str:
         f"  time            from {status['start_time']:g} to {status['final_time']:g}, "
         f"checkpoint at {reached}",
     ]
+    origin = status.get("started_from")
+    if origin:
+        frame = f", frame {origin['frame']}" if origin.get("frame") is not None else ""
+        lines.append(f"  started from    {origin['source']}{frame} (t = {origin['time']:g})")
     if status.get("error"):
         lines.append(f"  error           {status['error']}")
     if info.get("recovery"):

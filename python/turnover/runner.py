@@ -47,6 +47,7 @@ from turnover._provenance import __version__, git_commit, now
 from turnover.config import Config
 from turnover.io import observables, trajectory
 from turnover.simulation import Simulation, _seed
+from turnover.state import State
 
 CONFIG_FILE = "config.toml"
 OBSERVABLES_FILE = "observables.nc"
@@ -115,6 +116,7 @@ def run(
     final_time: float | None = None,
     progress: bool | Callable[[float, int], None] = True,
     stop_when: Callable[[], bool] | None = None,
+    start_from: str | os.PathLike[str] | None = None,
 ) -> Path:
     """Run one realization of `config` into the directory `out` and return its path.
 
@@ -140,6 +142,13 @@ def run(
     unit), writes a checkpoint, marks the directory interrupted and raises `RunInterrupted`
     (a `KeyboardInterrupt`); a second signal stops it at once. `stop_when`, polled after each
     chunk, does the same from any thread (`turnover.sweep` uses it).
+
+    `start_from` starts the run from a saved state instead of the random fill: a run
+    directory (its last checkpoint), a checkpoint file, or ``PATH.gsd:FRAME`` (a trajectory
+    frame; ``PATH.gsd`` alone is its last frame). The run starts at that state's time with
+    `config`'s parameters and runs to its ``run.final_time``; status.json and observables.nc
+    name the source (``started_from``). Raises `RunDirectoryError` for a source that cannot
+    be read or that a resumed run did not start from.
     """
     out = Path(out)
     if resume and overwrite:
@@ -154,14 +163,23 @@ def run(
     if not isinstance(config, Config):
         config = Config.from_toml(config)
 
+    origin = None if start_from is None else _starting_state(start_from)
     if resume and status is not None:
         _refuse_if_in_use(out, status)
+        if origin is not None and not _same_origin(status.get("started_from"), origin[1]):
+            raise RunDirectoryError(
+                f"{out}: holds a run that did not start from {origin[1]['source']}; resume "
+                "it without --from, or start the new run in another directory"
+            )
         if (out / CHECKPOINT_FILE).exists():
             run_seed, changes = _check_resumable(out, config, status, seed)
             job = _Job.resumed(out, config, status, run_seed, final_time, changes)
             job.execute(progress, stop_when)
             return out
-        # killed before its first checkpoint: nothing to keep, start it again
+        # killed before its first checkpoint: nothing to keep, start it again (from its
+        # saved state, if it had one)
+        if origin is None and status.get("started_from"):
+            origin = _starting_state(status["started_from"]["source"])
         if seed is None:
             seed = int(status["seed"])
         if final_time is None:
@@ -179,7 +197,7 @@ def run(
             )
         if status is not None:
             _refuse_if_in_use(out, status)
-    job = _Job.fresh(out, config, seed, final_time)  # a bad config fails before any deletion
+    job = _Job.fresh(out, config, seed, final_time, origin)  # fails before any deletion
     out.mkdir(parents=True, exist_ok=True)
     _remove_run_files(out)
     job.start()
@@ -235,15 +253,35 @@ class _Job:
         self.checkpoint_every = float(config.observe["checkpoint_every"])
         self.trajectory: trajectory.TrajectoryWriter | None = None
         self.extinct = False
+        #: Where a run from a saved state started (`run`'s ``start_from``), for provenance.
+        self.started_from: dict[str, Any] | None = None
         # a stop asked for by a signal (its number) or by stop_when (0)
         self.stop_signal: int | None = None
         self.stop_when: Callable[[], bool] | None = None
 
     @classmethod
-    def fresh(cls, out: Path, config: Config, seed: int | None, final_time: float | None) -> _Job:
+    def fresh(
+        cls,
+        out: Path,
+        config: Config,
+        seed: int | None,
+        final_time: float | None,
+        origin: tuple[State, dict[str, Any]] | None = None,
+    ) -> _Job:
         run_seed = _seed(config, seed)
         config = _effective_config(config, run_seed, final_time)
-        sim = Simulation(config, seed=run_seed)
+        if origin is None:
+            sim = Simulation(config, seed=run_seed)
+        else:
+            state, _ = origin
+            final = float(config.run["final_time"])
+            if not final > state.time:
+                raise ConfigError(
+                    f"run.final_time: got {final:g}; a run from a saved state at "
+                    f"t = {state.time:g} needs a later final time (--final-time or "
+                    "run.final_time)"
+                )
+            sim = Simulation.from_state(config, state, seed=run_seed)
         job = cls(
             out,
             config,
@@ -256,6 +294,7 @@ class _Job:
             kept_frames=0,
             fresh=True,
         )
+        job.started_from = None if origin is None else origin[1]
         return job
 
     def start(self) -> None:
@@ -350,6 +389,7 @@ class _Job:
             step_offset=step_offset,
             resumes=resumes,
         )
+        job.started_from = status.get("started_from")
         job.on_disk = (
             int(status.get("engine_seed", seed)),
             int(status.get("step_offset", 0)),
@@ -559,6 +599,8 @@ class _Job:
             )
             if self.kept is not None:
                 ds = observables.append_observations(self.kept, ds)
+        if self.started_from is not None:  # provenance: the saved state it started from
+            ds.attrs["started_from"] = json.dumps(self.started_from)
         if self.resumes:  # provenance: where a resume changed the config
             ds.attrs["resumes"] = json.dumps(self.resumes)
         return ds
@@ -585,6 +627,8 @@ class _Job:
             "pid": os.getpid(),
             **extra,
         }
+        if self.started_from is not None:
+            status["started_from"] = self.started_from
         engine_seed, step_offset, resumes = self.on_disk
         if resumes:
             status.update(engine_seed=engine_seed, step_offset=step_offset, resumes=resumes)
@@ -607,6 +651,58 @@ def _effective_config(config: Config, seed: int, final_time: float | None) -> Co
     if seed < _TOML_SEED_LIMIT:
         values["run.seed"] = seed
     return config.with_values(values) if values else config
+
+
+def _starting_state(source: str | os.PathLike[str]) -> tuple[State, dict[str, Any]]:
+    """The state that `run`'s ``start_from`` names, and its provenance record: a run
+    directory (its checkpoint.ckpt), a checkpoint file, ``PATH.gsd`` (the last frame) or
+    ``PATH.gsd:FRAME``."""
+    text = os.fspath(source)
+    path, frame = Path(text), None
+    head, sep, tail = text.rpartition(":")
+    if sep and head.endswith(".gsd"):
+        try:
+            frame = int(tail)
+        except ValueError:
+            raise RunDirectoryError(
+                f"--from {text}: the frame must be an integer (PATH.gsd:FRAME, e.g. "
+                f"{head}:-1 for the last)"
+            ) from None
+        path = Path(head)
+    if path.is_dir():
+        if not (path / CHECKPOINT_FILE).exists():
+            raise RunDirectoryError(
+                f"--from {text}: no {CHECKPOINT_FILE} in that directory (not a run directory, "
+                f"or a run killed before its first checkpoint); name a trajectory frame as "
+                f"{path / TRAJECTORY_FILE}:FRAME"
+            )
+        path = path / CHECKPOINT_FILE
+    if not path.exists():
+        raise RunDirectoryError(f"--from {text}: no such file or directory")
+    record: dict[str, Any] = {"source": text, "file": str(path.resolve())}
+    try:
+        if path.suffix == ".gsd":
+            index = -1 if frame is None else frame
+            state = trajectory.read_frame(path, index)
+            count = trajectory.frame_count(path)
+            record["frame"] = index % count
+            record["frames"] = count
+        else:
+            sim = Simulation.load_checkpoint(path)
+            state = sim.state()
+            record.update(seed=sim.seed, step=sim.step)
+    except (OSError, RuntimeError, ValueError, IndexError) as e:
+        raise RunDirectoryError(f"--from {text}: cannot be read ({e})") from None
+    record["time"] = float(state.time)
+    record["cells"] = len(state)
+    return state, record
+
+
+def _same_origin(recorded: dict[str, Any] | None, given: dict[str, Any]) -> bool:
+    """Whether a run's ``started_from`` names the same file and frame as `given`."""
+    if not recorded:
+        return False
+    return (recorded.get("file"), recorded.get("frame")) == (given["file"], given.get("frame"))
 
 
 def _read_status(out: Path) -> dict[str, Any] | None:
