@@ -503,6 +503,22 @@ def test_the_remaining_time_follows_the_runs_progress_on_a_fake_clock():
     assert estimate.remaining() == 0.0
 
 
+def test_a_sweep_into_a_log_writes_plain_lines(tiny_toml, tmp_path, capsys, monkeypatch):
+    """Issue 17, item 2, for the sweep driver: where stderr is not a terminal, plain lines
+    (here one per event, the interval set to 0), never carriage-return updates."""
+    from turnover import _progress
+
+    monkeypatch.setattr(_progress, "LINE_INTERVAL", 0.0)
+    monkeypatch.setattr(_progress, "PROGRESS_DELAY", 0.0)
+    sweep(tiny_toml, tmp_path / "s", scheduler="synchronous", progress=True)
+    err = capsys.readouterr().err
+    assert "\r" not in err
+    lines = err.splitlines()
+    assert lines[0].startswith("tiny: 0/6 runs, running 0, failed 0, ")
+    assert lines[-1].startswith("tiny: 6/6 runs, running 0, failed 0, ")
+    assert lines[-1].endswith(" elapsed, done")
+
+
 def test_the_command_line(tiny_toml, tmp_path, monkeypatch):
     monkeypatch.setattr("turnover.sweep.CONNECT_TIMEOUT", 1)
     out = tmp_path / "study"

@@ -40,6 +40,7 @@ import os
 import resource
 import signal
 import socket
+import sys
 import threading
 import time
 import warnings
@@ -49,8 +50,10 @@ from typing import Any
 
 from tqdm import tqdm
 
+from turnover import _progress as progress_lines
 from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
+from turnover._progress import is_terminal
 from turnover._provenance import __version__, git_commit, now
 from turnover.io.study_dir import (
     ATTEMPTS_DIR,
@@ -675,6 +678,11 @@ class _Book:
         self.done: set[str] = set()
         self.lock = threading.Lock()
         self.bar: tqdm | None = None
+        self.name = ""
+        self.plain = False
+        self.finished_now = 0
+        self.began = time.perf_counter()
+        self.last_line = self.began
         self.saved = time.perf_counter()
         self.save_every = INDEX_EVERY
         # the signal that asked the driver to stop
@@ -683,12 +691,17 @@ class _Book:
 
     @contextlib.contextmanager
     def progress_bar(self, name: str, progress: bool) -> Iterator[None]:
+        """A bar on a terminal; where stderr is not one (a batch log), a plain line about
+        once a minute and one at the end (`turnover._progress`)."""
+        self.name = name
+        self.plain = progress and not is_terminal(sys.stderr)
+        self.began = self.last_line = time.perf_counter()
         with tqdm(
             total=self.total,
             initial=self.skipped,
             unit="run",
             desc=name,
-            disable=not progress,
+            disable=not progress or self.plain,
             dynamic_ncols=True,
             smoothing=0.1,
             mininterval=1.0,
@@ -701,12 +714,21 @@ class _Book:
                 yield
             finally:
                 self.refresh()
+                if self.plain and time.perf_counter() - self.began >= progress_lines.PROGRESS_DELAY:
+                    self.line("done" if sys.exc_info()[0] is None else "stopped")
                 self.bar = None
+                self.plain = False
 
     def refresh(self, advance: int = 0) -> None:
         """Update the bar's counts (`advance`: runs finished now); the bar redraws at most
-        once a second."""
-        if self.bar is not None and not self.bar.disable:
+        once a second, a plain line about once a minute."""
+        if self.bar is None:
+            return
+        if self.plain:
+            self.finished_now += advance
+            if time.perf_counter() - self.last_line >= progress_lines.LINE_INTERVAL:
+                self.line()
+        elif not self.bar.disable:
             with self.lock:
                 running, failed = len(self.running), len(self.failed)
                 left = self.estimate.remaining()
@@ -716,6 +738,20 @@ class _Book:
                 refresh=False,
             )
             self.bar.update(advance)
+
+    def line(self, end: str | None = None) -> None:
+        """One plain progress line on stderr; `end` replaces the time left."""
+        with self.lock:
+            running, failed = len(self.running), len(self.failed)
+            left = self.estimate.remaining()
+        done = self.skipped + self.finished_now
+        elapsed = _duration(time.perf_counter() - self.began)
+        sys.stderr.write(
+            f"{self.name}: {done}/{self.total} runs, running {running}, failed {failed}, "
+            f"{elapsed} elapsed, {end or f'~{_duration(left)} left'}\n"
+        )
+        sys.stderr.flush()
+        self.last_line = time.perf_counter()
 
     def on_event(self, event: Any) -> None:
         """A task's message (from the scheduler's event log): it started a run."""
