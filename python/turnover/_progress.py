@@ -44,7 +44,7 @@ def duration(seconds: float | None) -> str:
 def is_terminal(file: Any) -> bool:
     """Whether `file` shows carriage-return updates: a terminal, or a Jupyter kernel's
     stderr (not a tty, but it redraws the bar in place)."""
-    if file is sys.stderr and "ipykernel" in sys.modules:
+    if type(file).__module__.startswith("ipykernel."):  # ipykernel.iostream.OutStream
         return True
     try:
         return bool(file.isatty())
