@@ -3,10 +3,10 @@
 Build it with ``bash scripts/docs.sh`` (which installs the docs extra into .venv when missing)
 or, in a set-up .venv, ``.venv/bin/sphinx-build -W --keep-going -b html docs docs/_build/html``.
 The pages are Markdown (MyST); the tutorial page is the notebook docs/tutorial.ipynb (also
-reached as examples/tutorial.ipynb, a link), executed by MyST-NB at every build; the API reference is generated
-from the package's docstrings, so the package and its engine must be importable
-(``bash scripts/setup.sh``). Neither the build nor the built site needs a network: MathJax is
-served from the site (docs/_ext/offline_mathjax.py; decisions 0009 and 0014).
+reached as examples/tutorial.ipynb, a link), executed by MyST-NB at every build; the API
+reference is generated from the package's docstrings, so the package and its engine must be
+importable (``bash scripts/setup.sh``). Neither the build nor the built site needs a network:
+MathJax is served from the site (docs/_ext/offline_mathjax.py; decisions 0009 and 0014).
 """
 
 from __future__ import annotations
