@@ -30,7 +30,6 @@ import math
 import os
 import signal
 import socket
-import threading
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -44,6 +43,7 @@ from turnover._core import ConfigError, SimulationError
 from turnover._files import read_json_document
 from turnover._progress import RunProgress
 from turnover._provenance import __version__, git_commit, now
+from turnover._signals import on_stop_signals
 from turnover.config import Config
 from turnover.io import observables, trajectory
 from turnover.simulation import Simulation, _seed
@@ -95,10 +95,6 @@ class RunInterrupted(KeyboardInterrupt):
     def __init__(self, message: str, signum: int | None) -> None:
         super().__init__(message)
         self.signum = signum
-
-
-#: The signals after which a run (in the main thread) checkpoints and stops.
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
 
 class RunDirectoryError(ConfigError):
@@ -464,28 +460,16 @@ class _Job:
             if self.trajectory is not None:
                 self.trajectory.close()
 
-    @contextlib.contextmanager
-    def stop_signals(self) -> Iterator[None]:
-        """In the main thread, SIGINT and SIGTERM ask the run to stop after the current chunk
-        (a second one raises KeyboardInterrupt at once); ignored signals stay ignored."""
-        if threading.current_thread() is not threading.main_thread():
-            yield
-            return
+    def stop_signals(self) -> contextlib.AbstractContextManager[None]:
+        """SIGINT and SIGTERM ask the run to stop after the current chunk (a second one raises
+        KeyboardInterrupt at once)."""
 
-        def ask_to_stop(signum: int, frame: Any) -> None:
+        def ask_to_stop(signum: int) -> None:
             if self.stop_signal is not None:
                 raise KeyboardInterrupt
             self.stop_signal = signum
 
-        previous = {}
-        for signum in STOP_SIGNALS:
-            if signal.getsignal(signum) is not signal.SIG_IGN:
-                previous[signum] = signal.signal(signum, ask_to_stop)
-        try:
-            yield
-        finally:
-            for signum, handler in previous.items():
-                signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
+        return on_stop_signals(ask_to_stop)
 
     def stop_if_asked(self) -> None:
         if self.stop_signal is None and self.stop_when is not None and self.stop_when():

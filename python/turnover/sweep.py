@@ -55,6 +55,7 @@ from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
 from turnover._progress import is_terminal
 from turnover._provenance import __version__, git_commit, now
+from turnover._signals import on_stop_signals
 from turnover.io.study_dir import (
     ATTEMPTS_DIR,
     DRIVER_LOCK,
@@ -804,30 +805,18 @@ class _Book:
             self.save_every = max(INDEX_EVERY, 20 * (self.saved - began))
 
 
-@contextlib.contextmanager
-def _stop_signals(out: Path, book: _Book) -> Iterator[None]:
-    """In the main thread, SIGINT and SIGTERM make the driver create the stop file (the
-    tasks then checkpoint and return) and stop once they have; a second one stops it at once.
-    A run in this process (synchronous) handles the signals itself while it runs."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
+def _stop_signals(out: Path, book: _Book) -> contextlib.AbstractContextManager[None]:
+    """SIGINT and SIGTERM make the driver create the stop file (the tasks then checkpoint and
+    return) and stop once they have; a second one stops it at once. A run in this process
+    (synchronous) handles the signals itself while it runs."""
 
-    def stop(signum: int, frame: Any) -> None:
+    def stop(signum: int) -> None:
         if book.stop_signal is not None:
             raise KeyboardInterrupt
         book.stop_signal = signum
         (out / STOP_FILE).touch()
 
-    previous = {}
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        if signal.getsignal(signum) is not signal.SIG_IGN:
-            previous[signum] = signal.signal(signum, stop)
-    try:
-        yield
-    finally:
-        for signum, handler in previous.items():
-            signal.signal(signum, handler if handler is not None else signal.SIG_DFL)
+    return on_stop_signals(stop)
 
 
 def _run_synchronously(out: Path, todo: list[Realisation], book: _Book) -> None:
