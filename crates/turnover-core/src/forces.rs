@@ -1,10 +1,10 @@
-//! Forces (docs/model.md, Forces): Hertz contact between nodes of different cells scaled by the
+//! Forces (docs/model.md, Contact force, Wall, Backbone spring): Hertz contact between nodes of different cells scaled by the
 //! pair weight W_ij, the wall of the disk, and the non-linear backbone spring.
 //!
 //! The contact law is written once (`pair_magnitude`, `wall_magnitude`). The kernel that applies
-//! it to the neighbour list is compiled twice, for any CPU and for x86-64 CPUs with AVX2 (chosen
-//! at run time); both do the same IEEE operations in the same order and give the same bits
-//! (decision 0013). Each node's force is the sum of its
+//! it to the neighbour list has a portable evaluation and, on x86-64 CPUs with AVX2 (chosen at
+//! run time), a vector one (module `avx2`) that transcribes `pair_magnitude` operation by
+//! operation; both give the same bits (decision 0013). Each node's force is the sum of its
 //! pair forces in ascending neighbour order; a listed pair out of contact adds exactly zero, so
 //! the sum does not depend on when the list was built (decision 0004) nor on the thread count.
 
@@ -58,7 +58,7 @@ pub fn hertz(k: f64, w: f64, delta: f64) -> f64 {
 
 /// The contact law of one pair at squared distance r2 > 0: the force on a from b is m d, with
 /// m = K W delta^{3/2} / r, delta = max(2R - r, 0), r = |d|; exactly 0 out of contact. The
-/// kernel evaluates it for many pairs in one element-wise loop, which the compiler vectorises.
+/// AVX2 kernel (`avx2::chunk`) repeats these operations in this order, four pairs at a time.
 #[inline(always)]
 pub fn pair_magnitude(k: f64, w: f64, contact: f64, r2: f64) -> f64 {
     let r = r2.sqrt();

@@ -112,8 +112,6 @@ pub struct NeighborList {
     half_skin: f64,
     start: Vec<usize>,
     list: Vec<u32>,
-    /// The node whose list holds each entry of `list`.
-    owner: Vec<u32>,
     reference: Vec<Vec2>,
     /// Upper bound of how far any node has moved from `reference`.
     drift: f64,
@@ -130,7 +128,6 @@ impl NeighborList {
             half_skin: 0.5 * skin,
             start: vec![0],
             list: Vec::new(),
-            owner: Vec::new(),
             reference: Vec::new(),
             drift: 0.0,
             valid: false,
@@ -154,28 +151,10 @@ impl NeighborList {
         &self.list[self.start[a]..self.start[a + 1]]
     }
 
-    /// Nodes of the last build; every entry and owner is below it.
+    /// Nodes of the last build or carry-over; every listed index is below it.
     #[inline]
     pub fn node_count(&self) -> usize {
         self.start.len() - 1
-    }
-
-    /// All lists, concatenated in node order; node a's is `entries()[offset(a)..offset(a + 1)]`.
-    #[inline]
-    pub fn entries(&self) -> &[u32] {
-        &self.list
-    }
-
-    /// The owner node of each of `entries()`.
-    #[inline]
-    pub fn owners(&self) -> &[u32] {
-        &self.owner
-    }
-
-    /// Where node a's list starts in `entries()` (a = node count: the end).
-    #[inline]
-    pub fn offset(&self, a: usize) -> usize {
-        self.start[a]
     }
 
     /// Every node has moved by at most `bound` since the last call (an upper bound, e.g. the
@@ -223,10 +202,6 @@ impl NeighborList {
             }
             list[first..].sort_unstable();
             start.push(list.len());
-        }
-        self.owner.clear();
-        for n in 0..source.len() {
-            self.owner.extend(std::iter::repeat_n(n as u32, start[n + 1] - start[n]));
         }
         self.reference = source.iter().map(|&o| self.reference[o as usize]).collect();
         self.start = start;
@@ -320,11 +295,9 @@ impl NeighborList {
         self.start.clear();
         self.start.push(0);
         self.list.clear();
-        self.owner.clear();
         for (counts, list) in parts {
             for c in counts {
                 let last = *self.start.last().unwrap();
-                self.owner.extend(std::iter::repeat_n((self.start.len() - 1) as u32, c));
                 self.start.push(last + c);
             }
             self.list.extend_from_slice(&list);
