@@ -1,8 +1,8 @@
-"""turnover.analysis.pid, .discretize and .pid_baselines against pid-spec section 6.2.
+"""turnover.analysis.pid, .discretize and .pid_baselines against docs/pid.md, Test values.
 
-Test ids (A1, B3, C7, ...) are those of pid-spec 6.2. dit (PyPI, `pip install dit`) is the oracle
-of D4; those tests are skipped without it. BROJA is not offered (`method="broja"` is optional in
-pid-spec 6.1), so the BROJA columns of A7, A10-A12 are not tested.
+Test ids (A1, B3, C7, ...) are those of docs/pid.md, Test values. dit (PyPI, `pip install dit`)
+is the oracle of D4; those tests are skipped without it. BROJA is not offered (docs/pid.md,
+Estimator), so no BROJA values are tested.
 """
 
 from __future__ import annotations
@@ -35,7 +35,8 @@ SAMPLE_ATOL = 1e-10
 L = math.log2(3.0)
 A = 1.5 - 0.75 * L  # 0.311278124459, I(S_i;T) of AND
 
-# (s1, s2, t) triples of the standard distributions (pid-spec 3); equal weights unless given.
+# (s1, s2, t) triples of the standard distributions (docs/pid.md, Test values, A); equal
+# weights unless given.
 XOR = [(0, 0, 0), (0, 1, 1), (1, 0, 1), (1, 1, 0)]
 AND = [(0, 0, 0), (0, 1, 0), (1, 0, 0), (1, 1, 1)]
 OR = [(0, 0, 0), (0, 1, 1), (1, 0, 1), (1, 1, 1)]
@@ -199,8 +200,8 @@ def test_b8_permutation_null_on_xor():
     assert null.size == 999
     assert null.p_value()["synergy"] == pytest.approx(0.001)
     assert null.observed.synergy == pytest.approx(1.0, abs=SAMPLE_ATOL)
-    assert null.mean()["synergy"] < 0.05  # spec: about 0.010
-    assert null.replicates["synergy"].max() < 0.25  # spec: about 0.099
+    assert null.mean()["synergy"] < 0.05  # 0.0098 with this seed (docs/pid.md, B8)
+    assert null.replicates["synergy"].max() < 0.25  # 0.099
     assert null.corrected()["synergy"] == pytest.approx(1.0 - null.mean()["synergy"])
 
 
@@ -261,7 +262,8 @@ def test_c7_bayesian_blocks_of_sin():
 
 
 def regression_data() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """pid-spec 6.2 E: k = 1..100, x = sin k, y = cos 1.7k, z = sin k + cos(1.7k)^2 / 2."""
+    """docs/pid.md, Test values, E: k = 1..100, x = sin k, y = cos 1.7k,
+    z = sin k + cos(1.7k)^2 / 2."""
     k = np.arange(1, 101, dtype=float)
     return np.sin(k), np.cos(1.7 * k), np.sin(k) + 0.5 * np.cos(1.7 * k) ** 2
 
@@ -282,7 +284,7 @@ def test_c8_power_of_two_scaling_is_exact(factor, mode):
 
 
 def random_pmfs(count: int, seed: int = 12345):
-    """Tables of 2..4 bins per axis with about 30% zero cells (pid-spec 6.2 D4)."""
+    """Tables of 2..4 bins per axis with about 30% zero cells (docs/pid.md, Test values, D)."""
     rng = np.random.default_rng(seed)
     for _ in range(count):
         shape = tuple(rng.integers(2, 5, size=3))
@@ -467,7 +469,7 @@ def test_bad_pmf(table):
         pid_from_pmf(table)
 
 
-# --- What every result records (pid-spec 5.4), and the baselines ------------------------------
+# --- What every result records, and the baselines (docs/pid.md) ------------------------------
 
 
 def test_result_records_the_definition():
@@ -508,7 +510,7 @@ def test_permutation_null_is_reproducible_and_has_quantiles():
 
 
 def test_permutation_null_of_independent_noise_matches_the_observed_bias():
-    """pid-spec 5.1: at n = 36 with 6 bins, noise alone gives about 1.1 bits of synergy."""
+    """docs/pid.md, Bias: at n = 36 with 6 bins, noise alone gives about 1 bit of synergy."""
     rng = np.random.default_rng(0)
     s1, s2, t = rng.random((3, 36))
     null = pid_permutation_null(s1, s2, t, n_perm=200, seed=rng)

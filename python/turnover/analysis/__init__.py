@@ -1,9 +1,8 @@
 """Analyses of saved data: pure functions from arrays to arrays or result objects.
 
 Nothing here runs a simulation. Each function documents its units, its formula and where the
-formula comes from (the paper, or the model reference docs/model.md; the PID functions cite
-"pid-spec", the developers' notes on reimplementing the paper's PID analysis, which are not
-distributed).
+formula comes from (the paper, the model reference docs/model.md, or for the PID functions the
+PID reference docs/pid.md).
 
 * `theory`: the model's closed-form predictions, S(E, g), k_deg(E), the active fraction and
   density, time in generations.

@@ -1,18 +1,18 @@
 """Binning of continuous samples into integer ids, with the conventions of InformationMeasures.jl.
 
 Each variable is binned on its own [min, max] range (marginal binning), as
-InformationMeasures.jl `discretize_values` does (pid-spec 1.4). A constant variable gets one bin
-in every mode. Ids are 0-based (Julia's are 1-based).
+InformationMeasures.jl `discretize_values` does (docs/pid.md, Discretisation). A constant
+variable gets one bin in every mode. Ids are 0-based (Julia's are 1-based).
 
 Modes:
 
 * ``"uniform_width"`` (the Julia default; Discretizers.jl ``DiscretizeUniformWidth`` and
   ``LinearDiscretizer``): k bins of equal width; see `uniform_width_edges` and `encode`.
 * ``"bayesian_blocks"`` (the NetworkInference.jl / PIDC default): Discretizers.jl's port of the
-  old astroML algorithm, see `bayesian_blocks_edges`. Not astropy's (pid-spec 4.2).
+  old astroML algorithm, see `bayesian_blocks_edges`. Not astropy's (docs/pid.md, Discretisation).
 * ``"quantile"``: k bins of equal counts, edges at the sample quantiles i/k (numpy's default
-  linear interpolation). A sensitivity variant (pid-spec 5.3), not a port of Julia's
-  ``"uniform_count"``, which is broken there (pid-spec 1.4).
+  linear interpolation). A sensitivity variant (docs/pid.md, Bias), not a port of Julia's
+  ``"uniform_count"``, which is broken there (docs/pid.md, Discretisation).
 * ``"discrete"``: every distinct value is its own bin, for categorical data and exact tests.
 """
 
@@ -40,7 +40,7 @@ __all__ = [
 Mode = Literal["uniform_width", "bayesian_blocks", "quantile", "discrete"]
 MODES: tuple[str, ...] = ("uniform_width", "bayesian_blocks", "quantile", "discrete")
 
-#: What each mode does, in words, recorded with every result (pid-spec 5.4, item 6).
+#: What each mode does, in words, recorded with every result (docs/pid.md, What a result records).
 BINNING_CONVENTIONS: dict[str, str] = {
     "uniform_width": (
         "per variable on its own [min, max]: k equal-width bins, edges lo + i (hi - lo)/k "
@@ -104,7 +104,7 @@ def root_n_bins(n: int) -> int:
     """The default bin count round(sqrt(n)), InformationMeasures.jl ``get_root_n``.
 
     sqrt(n) is never exactly x.5 for an integer n, so the rounding has no ties
-    (pid-spec 1.4). Examples: 9 -> 3, 36 -> 6, 100 -> 10, 1000 -> 32.
+    (docs/pid.md, Discretisation). Examples: 9 -> 3, 36 -> 6, 100 -> 10, 1000 -> 32.
     """
     return round(math.sqrt(n))
 
@@ -115,8 +115,8 @@ def uniform_width_edges(lo: float, hi: float, n_bins: int) -> np.ndarray:
     Julia's ``range(lo, stop=hi, length=n_bins+1)`` (Discretizers.jl
     ``disc_uniformwidth.jl``) computes the same points in extended precision after lifting the
     end points to small rationals; these edges agree with it to 1 ulp, which matters only for
-    data lying exactly on an edge (pid-spec 1.4). Exact rational arithmetic makes the edges
-    scale exactly with the data under multiplication by a power of two.
+    data lying exactly on an edge (docs/pid.md, Discretisation). Exact rational arithmetic
+    makes the edges scale exactly with the data under multiplication by a power of two.
     """
     n_bins = check_bins(n_bins)
     a, b = Fraction(lo), Fraction(hi)
@@ -127,14 +127,14 @@ def encode(values: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """Bin id of each value: a for edges[a] <= v < edges[a+1], the last bin closed.
 
     Values outside the edges go to the nearest bin, as Discretizers.jl ``LinearDiscretizer``
-    with ``force_outliers_to_closest = true`` (pid-spec 1.4).
+    with ``force_outliers_to_closest = true`` (docs/pid.md, Discretisation).
     """
     ids = np.searchsorted(edges, values, side="right") - 1
     return np.clip(ids, 0, len(edges) - 2).astype(np.int64)
 
 
 def bayesian_blocks_edges(values: ArrayLike) -> np.ndarray:
-    r"""Bayesian-block edges of 1-D data, the Discretizers.jl variant (pid-spec 1.4, 6.3).
+    r"""Bayesian-block edges of 1-D data, the Discretizers.jl variant (docs/pid.md, Discretisation).
 
     Dynamic programming over the cells between sorted distinct values (repeated values are
     counts): the best partition of the first K cells maximises the sum over blocks of the

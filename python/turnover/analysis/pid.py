@@ -12,12 +12,12 @@ For sources S1, S2 and target T with joint distribution p(s1, s2, t):
 
 so Red + U_i = I(S_i;T) and Red + U1 + U2 + Syn = I(S1,S2;T). Williams & Beer 2010,
 arXiv:1004.2515; the implementation follows InformationMeasures.jl 0.3.1
-``get_partial_information_decomposition`` (pid-spec 1.1-1.2): plug-in (maximum-likelihood)
+``get_partial_information_decomposition`` (docs/pid.md, Estimator): plug-in (maximum-likelihood)
 probabilities, logarithms in ``base`` (2: bits), 0 log 0 = 0, and negative round-off in any
 quantity set to 0. `pid` takes samples and bins them (`turnover.analysis.discretize`);
 `pid_from_pmf` takes a probability table.
 
-The plug-in estimate is strongly biased upwards at small n, synergy most (pid-spec 5.1), so
+The plug-in estimate is strongly biased upwards at small n, synergy most (docs/pid.md, Bias), so
 report it with `turnover.analysis.pid_baselines` (permutation null, bootstrap, bin sweep).
 """
 
@@ -271,7 +271,8 @@ def pid(
 
     Equivalent to InformationMeasures.jl 0.3.1
     ``get_partial_information_decomposition(source1, source2, target; mode, number_of_bins=bins)``
-    with the default estimator and base (pid-spec 6.1): the target is the *third* argument.
+    with the default estimator and base: the target is the *third* argument (docs/pid.md,
+    Estimator).
 
     Args:
         source1: S1, 1-D finite samples (e.g. Delta rho_h per clone pair).
@@ -286,7 +287,7 @@ def pid(
         method: ``"wb"`` (Williams-Beer I_min, as Julia) or ``"mmi"`` (Red = min(I1, I2)).
         estimator: ``"maximum_likelihood"`` only. Julia's ``"miller_madow"`` equals it inside
             the PID, and its ``"dirichlet"`` and ``"shrinkage"`` add pseudo-counts over the
-            whole table; they are not offered (pid-spec 1.3).
+            whole table; they are not offered (docs/pid.md, Estimator).
         base: logarithm base; 2 gives bits.
         sample: what one sample is, recorded in the result.
 

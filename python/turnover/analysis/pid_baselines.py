@@ -1,9 +1,9 @@
 """Baselines that every plug-in PID must be shown with: a permutation null, a cluster bootstrap
-and a sweep over bin counts (pid-spec 5.4).
+and a sweep over bin counts (docs/pid.md, Baselines).
 
 The plug-in PID of independent variables is far from zero at the sample sizes of the paper
-(about 1.1 bits of synergy for n = 36 with round(sqrt(n)) bins; pid-spec 5.1), and the atoms
-change with the binning (pid-spec 5.2, 5.3). All random draws come from a numpy Generator
+(about 1 bit of synergy for n = 36 with round(sqrt(n)) bins; docs/pid.md, Bias), and the atoms
+change with the binning (same section). All random draws come from a numpy Generator
 seeded by the caller, so every baseline is reproducible.
 """
 
@@ -65,7 +65,7 @@ class PIDResampling:
 
 @dataclass(frozen=True, eq=False)
 class PIDNull(PIDResampling):
-    """The target-permutation null of a PID (pid-spec 5.4, item 3)."""
+    """The target-permutation null of a PID (docs/pid.md, Baselines)."""
 
     def p_value(self) -> dict[str, float]:
         """(1 + #{null >= observed}) / (1 + B) for each quantity, B = number of permutations."""
@@ -142,7 +142,7 @@ def pid_bootstrap(
     seed: int | np.random.Generator | None = 0,
     **pid_kwargs: Any,
 ) -> PIDResampling:
-    """PID of bootstrap resamples, drawing whole groups with replacement (pid-spec 5.4, item 4).
+    """PID of bootstrap resamples, drawing whole groups with replacement (docs/pid.md, Baselines).
 
     Samples of one group (e.g. the replicates of one clone pair, or the time points of one
     trajectory) are not independent, so groups are resampled as clusters. Each resample is
@@ -184,7 +184,7 @@ def neighbouring_bins(n: int, spread: int = 1) -> tuple[int, ...]:
 
 
 def default_bin_sweep(n: int) -> tuple[int, ...]:
-    """Bin counts {2, 3, 4, 5} (pid-spec 5.4, item 5) and round(sqrt(n)) with its neighbours."""
+    """Bin counts {2, 3, 4, 5} and round(sqrt(n)) with its neighbours (docs/pid.md, Baselines)."""
     return tuple(sorted({2, 3, 4, 5, *neighbouring_bins(n)}))
 
 

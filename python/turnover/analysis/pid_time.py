@@ -1,14 +1,14 @@
 """Partial information decomposition over time, with its permutation null and bin sweep
-(paper Fig. 6; ``shared/docs/pid-spec.md`` sections 5 and 6).
+(paper Fig. 6; docs/pid.md, Samples over time).
 
-Samples (pid-spec 5.3): by default one per non-neutral clone pair, the target its
-ensemble-mean fitness N_H / N^t at time t, the sources Delta rho_h and Delta P_h of the pair
-(homeostatic values of the two clones, `turnover.analysis.tables.homeostasis_table`). The
-option ``definition="realisation"`` makes every realisation a sample (its own fitness, the
-pair's predictors). In the disk a region (``"wall"``, ``"bulk"``) takes the local fitness in
-that region as the target and the region's homeostatic rho_h and P_h as the sources.
+Samples: by default one per non-neutral clone pair, the target its ensemble-mean fitness N_H /
+N^t at time t, the sources Delta rho_h and Delta P_h of the pair (homeostatic values of the two
+clones, `turnover.analysis.tables.homeostasis_table`). The option ``definition="realisation"``
+makes every realisation a sample (its own fitness, the pair's predictors). In the disk a region
+(``"wall"``, ``"bulk"``) takes the local fitness in that region as the target and the region's
+homeostatic rho_h and P_h as the sources.
 
-Because the plug-in estimate is heavily biased at these sample sizes (pid-spec 5.1), every
+Because the plug-in estimate is heavily biased at these sample sizes (docs/pid.md, Bias), every
 result carries the permutation null (target shuffled across samples) and the PID at the
 neighbouring bin counts.
 """
@@ -124,8 +124,8 @@ def pid_over_time(
     `null_quantiles` of `pid_permutation_null` (`n_perm` shuffles of the target) and
     ``null_mean`` its mean, and ``sweep`` = the PID at the neighbouring bin counts
     (`neighbouring_bins` within `spread`). unique1 is the information of Delta rho_h alone,
-    unique2 that of Delta P_h alone (pid-spec 6.1). Times where the target has NaN (runs not
-    observed there) are skipped; those where it is constant give all-zero atoms.
+    unique2 that of Delta P_h alone (docs/pid.md, Estimator). Times where the target has NaN
+    (runs not observed there) are skipped; those where it is constant give all-zero atoms.
 
     Args:
         samples: from `pid_samples`.
