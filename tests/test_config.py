@@ -6,6 +6,7 @@ import math
 import pickle
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
@@ -291,3 +292,48 @@ def test_public_names():
     assert callable(turnover.run)
     assert turnover.run.__module__ == "turnover.runner"
     assert issubclass(turnover.RunDirectoryError, turnover.ConfigError)
+
+
+def test_differences_name_the_dotted_keys_that_differ():
+    cfg = Config(clones=two_clones())
+    assert cfg.differences(cfg) == set()
+    other = cfg.with_values(
+        {"model.growth_rate": 0.5, "clones.1.degradation_factor": 3.0, "threads": 2}
+    )
+    expected = {"model.growth_rate", "clones.1.degradation_factor", "threads"}
+    assert cfg.differences(other) == expected
+    assert other.differences(cfg) == expected
+    # a list of values is one value; a list of tables is compared entry by entry
+    boxed = cfg.replace(geometry={"kind": "periodic-2d", "size": [10.0, 12.0]})
+    assert "geometry.size" in cfg.differences(boxed)
+    three = cfg.replace(clones=[*two_clones(), {"name": "C", "degradation_factor": 1.0}])
+    assert {"clones.2.name", "clones.2.degradation_factor"} <= cfg.differences(three)
+
+
+@pytest.mark.parametrize(
+    ("geometry", "dimension", "measure", "periodic", "wall"),
+    [
+        ({"kind": "periodic-1d", "length": 300.0}, 1, 300.0, (True, False), None),
+        ({"kind": "periodic-2d", "size": [20.0, 30.0]}, 2, 600.0, (True, True), None),
+        ({"kind": "disk", "radius": 10.0}, 2, math.pi * 100.0, (False, False), 10.0),
+    ],
+)
+def test_the_domain_comes_from_the_engine(geometry, dimension, measure, periodic, wall):
+    cfg = Config(geometry=geometry, clones=[{"name": "A", "degradation_factor": 0.0}])
+    d = cfg.domain
+    assert d.kind == geometry["kind"]
+    assert (d.dimension, d.periodic, d.wall_radius) == (dimension, periodic, wall)
+    assert d.measure == pytest.approx(measure, rel=1e-15)
+    x = np.array([[-1.0, 31.0], [5.0, 0.0]])
+    wrapped = d.wrap(x)
+    for a, p in enumerate(d.periods):
+        expected = np.mod(x[:, a], p) if p > 0 else x[:, a]
+        np.testing.assert_array_equal(wrapped[:, a], expected)
+
+
+def test_a_geometry_refuses_the_size_field_of_another_kind():
+    with pytest.raises(ConfigError, match=r"geometry.size: is not a parameter of kind \"disk\""):
+        Config(
+            geometry={"kind": "disk", "size": [5.0, 5.0]},
+            clones=[{"name": "A", "degradation_factor": 0.0}],
+        )

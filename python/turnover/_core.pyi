@@ -38,22 +38,60 @@ def config_to_toml(data: dict[str, Any]) -> str:
     """The resolved config as TOML text (inf and -inf written as TOML inf)."""
 
 def degradation_scale(e: float, g: float) -> float:
-    """S(E, g_deg), spec 6.2 (corrected formula); E may be +-inf."""
+    """S(E, g_deg), docs/model.md, Degradation (the paper's Eq. (3) corrected); E may be
+    +-inf."""
 
-def degradation_rate(e: float, degradation_time: float = 10.0, threshold: float = 0.1) -> float:
-    """k_deg(E), spec 6.3 (corrected sign); +inf for E = +inf."""
+def degradation_rate(
+    e: float, degradation_time: float | None = None, threshold: float | None = None
+) -> float:
+    """k_deg(E), docs/model.md, Degradation (the paper's Eq. (4) corrected); +inf for
+    E = +inf. Omitted parameters take the engine's defaults (``model.degradation_time``,
+    ``model.effective_removal_threshold``)."""
 
-def growth_regulation(force: float, stall_force: float = 3.16, steepness: float = 5.0) -> float:
-    """G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), spec 5."""
+def growth_regulation(
+    force: float, stall_force: float | None = None, steepness: float | None = None
+) -> float:
+    """G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), paper Eq. (2), docs/model.md, Growth.
+    Omitted parameters take the engine's defaults (``model.stall_force``,
+    ``model.growth_steepness``)."""
 
-def node_weight(g: float, weight_at_birth: float = 0.5) -> float:
-    """w(g) = w0 + (1 - w0) g, spec 3.2."""
+def node_weight(g: float, weight_at_birth: float | None = None) -> float:
+    """w(g) = w0 + (1 - w0) g, docs/model.md, Contact force; omitted w0 takes
+    ``model.node_weight_at_birth``."""
+
+class Domain:
+    """The domain of a config, as the engine sees it (docs/model.md, Parameters)."""
+
+    def __init__(self, config: dict[str, Any]) -> None:
+        """From a config dict (validated like `resolve_config`)."""
+    @property
+    def kind(self) -> str:
+        """ "periodic-1d", "periodic-2d" or "disk"."""
+    @property
+    def dimension(self) -> int:
+        """D: 1 for the ring, 2 for the box and the disk."""
+    @property
+    def measure(self) -> float:
+        """A: the ring's length L, the box's area Lx Ly, or the disk's area pi R_c^2."""
+    @property
+    def periods(self) -> tuple[float, float]:
+        """Period of each axis (0.0 = not periodic)."""
+    @property
+    def periodic(self) -> tuple[bool, bool]:
+        """Whether each axis is periodic."""
+    @property
+    def wall_radius(self) -> float | None:
+        """R_c of the disk's wall; None for the periodic kinds."""
+    def wrap(self, positions: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        """Positions (n, 2) mapped into the primary box as the engine wraps them (identity
+        in the disk)."""
 
 class Engine:
     """One simulation: the Rust `Simulation` behind a Python handle."""
 
     def __init__(self, config: dict[str, Any], seed: int) -> None:
-        """Random fill at t = -equilibration_time (spec 8, protocol chosen by config)."""
+        """Random fill at t = -equilibration_time (docs/model.md, Initialisation; the
+        protocol is chosen by the config)."""
 
     @staticmethod
     def from_state(
@@ -107,7 +145,7 @@ class Engine:
         (contact + wall) force per node, backbone_force (n,) F_int (positive = compressed)."""
 
     def observe(self) -> dict[str, Any]:
-        """What the paper measures, of the current state (spec section 9), as sums:
+        """What the paper measures, of the current state (docs/output.md), as sums:
         time (float), step (int); per clone (n_clones,): alive, dead, interacting (int64; alive
         + dead with S >= effective_removal_threshold), backbone_force_alive, backbone_force_dead
         (float64: sums of F_int); (2, 2) tensors virial_contact (sum over contacting node pairs

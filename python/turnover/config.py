@@ -26,7 +26,7 @@ from __future__ import annotations
 import copy
 import os
 import sys
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -106,6 +106,20 @@ class Config:
             _set_path(data, dotted, copy.deepcopy(value))
         return Config(**data)
 
+    def differences(self, other: Config) -> set[str]:
+        """Dotted keys (``model.growth_rate``, ``clones.1.degradation_factor``) whose values
+        differ between this config and `other`, including keys present in only one."""
+        mine, theirs = dict(_flatten(self._data)), dict(_flatten(other._data))
+        keys = mine.keys() | theirs.keys()
+        return {k for k in keys if mine.get(k, _MISSING) != theirs.get(k, _MISSING)}
+
+    @property
+    def domain(self) -> _core.Domain:
+        """The simulation domain as the engine sees it: ``kind``, ``dimension`` (1 or 2),
+        ``measure`` (length or area), ``periods`` and ``periodic`` per axis, ``wall_radius``
+        (disk only) and ``wrap(positions)``."""
+        return _core.Domain(self._data)
+
     def __getattr__(self, name: str) -> Any:
         # Only called for names that are not slots or methods: the config's top-level entries.
         if name.startswith("__") or name == "_data":
@@ -157,6 +171,19 @@ class Config:
 
 
 _MISSING = object()
+
+
+def _flatten(value: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
+    """The leaves of a nested config dict as (dotted key, value): lists of tables by index
+    (``clones.1.name``), other lists as values (``geometry.size``)."""
+    if isinstance(value, dict):
+        for k, v in value.items():
+            yield from _flatten(v, f"{prefix}{k}.")
+    elif isinstance(value, list) and any(isinstance(v, dict) for v in value):
+        for k, v in enumerate(value):
+            yield from _flatten(v, f"{prefix}{k}.")
+    else:
+        yield prefix[:-1], value
 
 
 def parse_overrides(items: Iterable[str]) -> dict[str, Any]:

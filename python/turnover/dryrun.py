@@ -26,7 +26,6 @@ from collections.abc import Callable
 from typing import Any
 
 from turnover.config import Config
-from turnover.io.observables import measure
 from turnover.simulation import Simulation
 from turnover.study import StatePoint, Study
 
@@ -121,7 +120,7 @@ def calibrate(
     return Calibration(
         geometry=kind,
         node_steps_per_s=node_steps / elapsed,
-        cells_per_measure=engine.cell_count / measure(small),
+        cells_per_measure=engine.cell_count / small.domain.measure,
         nodes=2 * engine.cell_count,
         seconds=elapsed,
         time=engine.time,
@@ -134,7 +133,7 @@ def estimate(study: Study, calibrations: dict[str, Calibration]) -> list[PointCo
     for point in study.points:
         config = point.config
         c = calibrations[config.geometry["kind"]]
-        nodes = 2.0 * c.cells_per_measure * measure(config)
+        nodes = 2.0 * c.cells_per_measure * config.domain.measure
         span = float(config.run["equilibration_time"]) + float(config.run["final_time"])
         steps = math.ceil(span / float(config.dt) - 1e-9)
         costs.append(PointCost(point, nodes, steps, nodes * steps / c.node_steps_per_s / 3600))

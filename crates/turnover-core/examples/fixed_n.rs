@@ -19,7 +19,7 @@ use turnover_core::forces::{self, ContactContext, ContactFactors, KernelPath};
 use turnover_core::integrate::{self, Mobility, StepInput};
 use turnover_core::lifecycle::node_weight;
 use turnover_core::neighbors::NeighborList;
-use turnover_core::params::{CloneSpec, Config, Geometry, GeometryKind};
+use turnover_core::params::{CloneSpec, Config, Geometry};
 use turnover_core::{Cell, Cells, Simulation};
 
 /// Box size and one cell per bond: centre, angle, separation (minimum image across the box).
@@ -71,7 +71,7 @@ fn read_lammps(path: &str) -> ([f64; 2], Vec<Cell>) {
 
 fn config(size: [f64; 2], threads: usize) -> Config {
     let mut cfg = Config {
-        geometry: Geometry { kind: GeometryKind::Periodic2d, length: None, size: Some(size), radius: None },
+        geometry: Geometry::Periodic2d { size },
         clones: vec![CloneSpec { name: "A".into(), degradation_factor: 0.0 }],
         threads,
         dt: 1e-3, // LAMMPS' timestep in ../shared/bench/lammps

@@ -1,6 +1,6 @@
 //! The three geometries of the paper (docs/model.md, Parameters: `[geometry]`): minimum image, wrapping, and the wall.
 
-use crate::params::{Geometry, GeometryKind};
+use crate::params::Geometry;
 
 pub type Vec2 = [f64; 2];
 
@@ -16,10 +16,10 @@ pub enum Domain {
 
 impl Domain {
     pub fn from_geometry(g: &Geometry) -> Domain {
-        match g.kind {
-            GeometryKind::Periodic1d => Domain::Periodic1D { length: g.length.expect("resolved") },
-            GeometryKind::Periodic2d => Domain::Periodic2D { size: g.size.expect("resolved") },
-            GeometryKind::Disk => Domain::Disk { radius: g.radius.expect("resolved") },
+        match *g {
+            Geometry::Periodic1d { length } => Domain::Periodic1D { length },
+            Geometry::Periodic2d { size } => Domain::Periodic2D { size },
+            Geometry::Disk { radius } => Domain::Disk { radius },
         }
     }
 

@@ -44,35 +44,67 @@ impl Default for Config {
     }
 }
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum GeometryKind {
+/// Simulation domain, tagged by `kind`; each kind has only its own size field (docs/model.md,
+/// Parameters: `[geometry]`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", deny_unknown_fields)]
+pub enum Geometry {
     /// Ring of length `length` (default 1000) \[SEED\].
     #[serde(rename = "periodic-1d")]
-    Periodic1d,
+    Periodic1d {
+        #[serde(default = "default_length")]
+        length: f64,
+    },
     /// Box `size` (default 50 x 50), periodic in x and y \[SEED\].
     #[serde(rename = "periodic-2d")]
-    Periodic2d,
+    Periodic2d {
+        #[serde(default = "default_size")]
+        size: [f64; 2],
+    },
     /// Disk of radius `radius` (default 25) with a rigid wall \[SEED\].
-    Disk,
+    #[serde(rename = "disk")]
+    Disk {
+        #[serde(default = "default_radius")]
+        radius: f64,
+    },
 }
 
-/// Simulation domain. Only the size field of the chosen kind may be given.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Geometry {
-    pub kind: GeometryKind,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub length: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub size: Option<[f64; 2]>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub radius: Option<f64>,
+fn default_length() -> f64 {
+    1000.0
+}
+
+fn default_size() -> [f64; 2] {
+    [50.0, 50.0]
+}
+
+fn default_radius() -> f64 {
+    25.0
 }
 
 impl Default for Geometry {
     fn default() -> Self {
-        Geometry { kind: GeometryKind::Periodic2d, length: None, size: Some([50.0, 50.0]), radius: None }
+        Geometry::Periodic2d { size: default_size() }
+    }
+}
+
+impl Geometry {
+    /// The name of the kind, as written in a config file.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Geometry::Periodic1d { .. } => "periodic-1d",
+            Geometry::Periodic2d { .. } => "periodic-2d",
+            Geometry::Disk { .. } => "disk",
+        }
+    }
+
+    /// The name of the kind's size field.
+    fn size_field(kind: &str) -> Option<&'static str> {
+        match kind {
+            "periodic-1d" => Some("length"),
+            "periodic-2d" => Some("size"),
+            "disk" => Some("radius"),
+            _ => None,
+        }
     }
 }
 
@@ -276,10 +308,15 @@ impl Config {
 
     /// Deserialize from a TOML value tree (also how Python dicts arrive) and resolve.
     pub fn from_value(value: toml::Value) -> Result<Config, ConfigError> {
+        let kind = value.get("geometry").and_then(|g| g.get("kind")).and_then(|k| k.as_str()).map(str::to_owned);
         let cfg: Config = serde_path_to_error::deserialize(value).map_err(|e| {
             let path = e.path().to_string();
+            let message = e.into_inner().message().to_string();
+            if path == "geometry" {
+                return geometry_error(kind.as_deref(), &message);
+            }
             let field = if path == "." { "config".to_string() } else { path };
-            ConfigError::new(field, plain_message(e.into_inner().message()))
+            ConfigError::new(field, plain_message(&message))
         })?;
         cfg.resolve()
     }
@@ -296,7 +333,6 @@ impl Config {
 
     /// Fill the geometry defaults and validate every value.
     pub fn resolve(mut self) -> Result<Config, ConfigError> {
-        self.geometry = self.geometry.resolve()?;
         let o = &mut self.observe;
         if o.regions.is_empty() && o.annulus_count > 0 {
             o.regions.insert("wall".into(), vec![o.annulus_count - 1]);
@@ -307,8 +343,8 @@ impl Config {
     }
 
     pub fn dimension(&self) -> usize {
-        match self.geometry.kind {
-            GeometryKind::Periodic1d => 1,
+        match self.geometry {
+            Geometry::Periodic1d { .. } => 1,
             _ => 2,
         }
     }
@@ -316,6 +352,14 @@ impl Config {
     fn validate(&self) -> Result<(), ConfigError> {
         let m = &self.model;
         positive("dt", self.dt)?;
+        match self.geometry {
+            Geometry::Periodic1d { length } => positive("geometry.length", length)?,
+            Geometry::Periodic2d { size } => {
+                positive("geometry.size[0]", size[0])?;
+                positive("geometry.size[1]", size[1])?;
+            }
+            Geometry::Disk { radius } => positive("geometry.radius", radius)?,
+        }
         if self.threads > 1024 {
             return Err(ConfigError::new(
                 "threads",
@@ -461,13 +505,10 @@ impl Config {
         let bin = 2.0 * self.model.node_radius + self.neighbors.skin;
         // the neighbour-search grid must fit in memory (2^26 bins: a 10^4 x 10^4 box)
         const MAX_BINS: f64 = (1u64 << 26) as f64;
-        let (field, bins) = match self.geometry.kind {
-            GeometryKind::Periodic1d => ("geometry.length", self.geometry.length.unwrap() / bin),
-            GeometryKind::Periodic2d => {
-                let s = self.geometry.size.unwrap();
-                ("geometry.size", (s[0] / bin) * (s[1] / bin))
-            }
-            GeometryKind::Disk => ("geometry.radius", (2.0 * (self.geometry.radius.unwrap() + 1.0) / bin).powi(2)),
+        let (field, bins) = match self.geometry {
+            Geometry::Periodic1d { length } => ("geometry.length", length / bin),
+            Geometry::Periodic2d { size } => ("geometry.size", (size[0] / bin) * (size[1] / bin)),
+            Geometry::Disk { radius } => ("geometry.radius", (2.0 * (radius + 1.0) / bin).powi(2)),
         };
         if bins > MAX_BINS {
             return Err(ConfigError::new(
@@ -486,15 +527,13 @@ impl Config {
                 Ok(())
             }
         };
-        match self.geometry.kind {
-            GeometryKind::Periodic1d => check_side("geometry.length", self.geometry.length.unwrap()),
-            GeometryKind::Periodic2d => {
-                let s = self.geometry.size.unwrap();
-                check_side("geometry.size[0]", s[0])?;
-                check_side("geometry.size[1]", s[1])
+        match self.geometry {
+            Geometry::Periodic1d { length } => check_side("geometry.length", length),
+            Geometry::Periodic2d { size } => {
+                check_side("geometry.size[0]", size[0])?;
+                check_side("geometry.size[1]", size[1])
             }
-            GeometryKind::Disk => {
-                let r = self.geometry.radius.unwrap();
+            Geometry::Disk { radius: r } => {
                 let min = 4.0 * self.model.node_radius;
                 if r < min {
                     Err(ConfigError::value(
@@ -510,51 +549,24 @@ impl Config {
     }
 }
 
-impl Geometry {
-    fn resolve(mut self) -> Result<Geometry, ConfigError> {
-        let kind_name = match self.kind {
-            GeometryKind::Periodic1d => "periodic-1d",
-            GeometryKind::Periodic2d => "periodic-2d",
-            GeometryKind::Disk => "disk",
-        };
-        let foreign = |field: &str, own: &str| {
-            ConfigError::new(
-                format!("geometry.{field}"),
-                format!("is not a parameter of kind {kind_name:?} (its size is `{own}`)"),
-            )
-        };
-        match self.kind {
-            GeometryKind::Periodic1d => {
-                if self.size.is_some() {
-                    return Err(foreign("size", "length"));
-                }
-                if self.radius.is_some() {
-                    return Err(foreign("radius", "length"));
-                }
-                positive("geometry.length", *self.length.get_or_insert(1000.0))?;
-            }
-            GeometryKind::Periodic2d => {
-                if self.length.is_some() {
-                    return Err(foreign("length", "size"));
-                }
-                if self.radius.is_some() {
-                    return Err(foreign("radius", "size"));
-                }
-                let s = *self.size.get_or_insert([50.0, 50.0]);
-                positive("geometry.size[0]", s[0])?;
-                positive("geometry.size[1]", s[1])?;
-            }
-            GeometryKind::Disk => {
-                if self.length.is_some() {
-                    return Err(foreign("length", "radius"));
-                }
-                if self.size.is_some() {
-                    return Err(foreign("size", "radius"));
-                }
-                positive("geometry.radius", *self.radius.get_or_insert(25.0))?;
-            }
-        }
-        Ok(self)
+/// An error inside `[geometry]`, named by its field. The table is read as a whole (its `kind`
+/// picks the variant), so serde reports only the table; each kind has one size field, which
+/// names the rest.
+fn geometry_error(kind: Option<&str>, message: &str) -> ConfigError {
+    let size_field = kind.and_then(Geometry::size_field);
+    if message.starts_with("unknown variant") || message.starts_with("missing field `kind`") {
+        return ConfigError::new("geometry.kind", plain_message(message));
+    }
+    if let (Some(rest), Some(kind), Some(own)) = (message.strip_prefix("unknown field `"), kind, size_field) {
+        let given = rest.split('`').next().unwrap_or(rest);
+        return ConfigError::new(
+            format!("geometry.{given}"),
+            format!("is not a parameter of kind {kind:?} (its size is `{own}`)"),
+        );
+    }
+    match size_field {
+        Some(own) => ConfigError::new(format!("geometry.{own}"), plain_message(message)),
+        None => ConfigError::new("geometry", plain_message(message)),
     }
 }
 

@@ -1,6 +1,6 @@
 //! Config parsing: defaults, round trip, and one clear error per kind of bad input.
 
-use turnover_core::params::{Config, GeometryKind};
+use turnover_core::params::{Config, Geometry};
 
 const GOOD: &str = r#"
 dt = 0.001
@@ -19,8 +19,7 @@ growth_rate = 0.2
 #[test]
 fn defaults_fill_in_and_round_trip_exactly() {
     let c = Config::from_toml(GOOD, "good.toml").unwrap();
-    assert_eq!(c.geometry.kind, GeometryKind::Disk);
-    assert_eq!(c.geometry.radius, Some(25.0));
+    assert_eq!(c.geometry, Geometry::Disk { radius: 25.0 });
     assert_eq!(c.model.growth_rate, 0.2);
     assert_eq!(c.model.stall_force, 3.16);
     assert_eq!(c.model.wall_stiffness, None, "omitted: follows K");
@@ -112,4 +111,19 @@ fn messages_say_what_a_config_file_holds() {
     assert!(e.starts_with("model.viscosity: unknown field `viscosity`, expected one of `node_radius`"), "{e}");
     let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"sphere\""));
     assert!(e.contains("expected one of `periodic-1d`, `periodic-2d`, `disk`"), "{e}");
+}
+
+#[test]
+fn a_geometry_holds_only_its_own_size_field() {
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"disk\"\nsize = [5.0, 5.0]"));
+    assert_eq!(e, "geometry.size: is not a parameter of kind \"disk\" (its size is `radius`)");
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"periodic-1d\"\nradius = 5.0"));
+    assert_eq!(e, "geometry.radius: is not a parameter of kind \"periodic-1d\" (its size is `length`)");
+    let e = error(&format!("{ONE_CLONE}[geometry]\nkind = \"disk\"\nradius = \"big\""));
+    assert_eq!(e, "geometry.radius: invalid type: string \"big\", expected a number");
+    let e = error(&format!("{ONE_CLONE}[geometry]\nradius = 5.0"));
+    assert!(e.starts_with("geometry.kind: missing field `kind`"), "{e}");
+    let c = Config::from_toml(&format!("{ONE_CLONE}[geometry]\nkind = \"periodic-1d\""), "ok").unwrap();
+    assert_eq!(c.geometry, Geometry::Periodic1d { length: 1000.0 });
+    assert!(c.to_toml().contains("[geometry]\nkind = \"periodic-1d\"\nlength = 1000.0"), "{}", c.to_toml());
 }

@@ -8,7 +8,7 @@ mod common;
 use common::*;
 use turnover_core::domain::Domain;
 use turnover_core::integrate::{velocities, Mobility};
-use turnover_core::params::{GeometryKind, ModelParams};
+use turnover_core::params::ModelParams;
 use turnover_core::state::sin_cos;
 use turnover_core::Simulation;
 

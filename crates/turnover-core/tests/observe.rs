@@ -6,7 +6,6 @@ mod common;
 use common::*;
 use turnover_core::domain::Domain;
 use turnover_core::lifecycle::degradation_scale;
-use turnover_core::params::GeometryKind;
 use turnover_core::Simulation;
 
 /// Hertz force at overlap 0.1 between full-grown nodes (w = 1): 100 * 0.1^1.5.

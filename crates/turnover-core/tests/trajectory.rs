@@ -5,7 +5,6 @@ mod common;
 
 use common::*;
 use turnover_core::domain::Domain;
-use turnover_core::params::GeometryKind;
 use turnover_core::{checkpoint, Simulation};
 
 #[test]

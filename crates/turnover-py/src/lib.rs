@@ -8,6 +8,8 @@ use pyo3::create_exception;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyBytes, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
+use turnover_core::domain::Domain;
+use turnover_core::params::{Geometry, ModelParams};
 use turnover_core::{checkpoint, lifecycle, Cell, Config, Simulation};
 
 create_exception!(
@@ -157,24 +159,115 @@ fn degradation_scale(e: f64, g: f64) -> f64 {
 }
 
 /// k_deg(E): effective degradation rate, docs/model.md, Degradation (the paper's Eq. (4) corrected); +inf for E = +inf.
+/// Omitted parameters take the engine's defaults (`ModelParams::default()`).
 #[pyfunction]
-#[pyo3(signature = (e, degradation_time = 10.0, threshold = 0.1))]
-fn degradation_rate(e: f64, degradation_time: f64, threshold: f64) -> f64 {
-    lifecycle::degradation_rate(e, degradation_time, threshold)
+#[pyo3(signature = (e, degradation_time = None, threshold = None))]
+fn degradation_rate(e: f64, degradation_time: Option<f64>, threshold: Option<f64>) -> f64 {
+    let m = ModelParams::default();
+    lifecycle::degradation_rate(
+        e,
+        degradation_time.unwrap_or(m.degradation_time),
+        threshold.unwrap_or(m.effective_removal_threshold),
+    )
 }
 
 /// G(F) = 1/2 (1 - erf(lambda (F/F_stall - 1))), paper Eq. (2), docs/model.md, Growth.
 #[pyfunction]
-#[pyo3(signature = (force, stall_force = 3.16, steepness = 5.0))]
-fn growth_regulation(force: f64, stall_force: f64, steepness: f64) -> f64 {
-    lifecycle::growth_regulation(force, stall_force, steepness)
+#[pyo3(signature = (force, stall_force = None, steepness = None))]
+fn growth_regulation(force: f64, stall_force: Option<f64>, steepness: Option<f64>) -> f64 {
+    let m = ModelParams::default();
+    lifecycle::growth_regulation(force, stall_force.unwrap_or(m.stall_force), steepness.unwrap_or(m.growth_steepness))
 }
 
 /// w(g) = w0 + (1 - w0) g: node weight (softness factor), docs/model.md, Contact force.
 #[pyfunction]
-#[pyo3(signature = (g, weight_at_birth = 0.5))]
-fn node_weight(g: f64, weight_at_birth: f64) -> f64 {
-    lifecycle::node_weight(g, weight_at_birth)
+#[pyo3(signature = (g, weight_at_birth = None))]
+fn node_weight(g: f64, weight_at_birth: Option<f64>) -> f64 {
+    lifecycle::node_weight(g, weight_at_birth.unwrap_or(ModelParams::default().node_weight_at_birth))
+}
+
+/// The domain of a config (docs/model.md, Parameters: `[geometry]`), so that Python never
+/// re-derives dimension, measure, periodicity or wrapping from the geometry's fields.
+#[pyclass(module = "turnover._core", name = "Domain", frozen)]
+struct PyDomain {
+    geometry: Geometry,
+    domain: Domain,
+}
+
+#[pymethods]
+impl PyDomain {
+    #[new]
+    fn new(config: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let geometry = parse_config(config)?.geometry;
+        Ok(PyDomain { geometry, domain: Domain::from_geometry(&geometry) })
+    }
+
+    /// "periodic-1d", "periodic-2d" or "disk".
+    #[getter]
+    fn kind(&self) -> &'static str {
+        self.geometry.kind()
+    }
+
+    /// D: 1 for the ring, 2 for the box and the disk.
+    #[getter]
+    fn dimension(&self) -> usize {
+        if self.domain.is_1d() {
+            1
+        } else {
+            2
+        }
+    }
+
+    /// A: the ring's length (1D), the box's area, or the disk's area pi R_c^2.
+    #[getter]
+    fn measure(&self) -> f64 {
+        self.domain.measure()
+    }
+
+    /// Period of each axis (0.0 = not periodic).
+    #[getter]
+    fn periods(&self) -> (f64, f64) {
+        let p = self.domain.periods();
+        (p[0], p[1])
+    }
+
+    /// Whether each axis is periodic.
+    #[getter]
+    fn periodic(&self) -> (bool, bool) {
+        let p = self.domain.periods();
+        (p[0] > 0.0, p[1] > 0.0)
+    }
+
+    /// R_c of the disk's wall; None for the periodic kinds.
+    #[getter]
+    fn wall_radius(&self) -> Option<f64> {
+        match self.geometry {
+            Geometry::Disk { radius } => Some(radius),
+            _ => None,
+        }
+    }
+
+    /// Positions (..., 2) mapped into the primary box, as the engine wraps them (identity in the disk).
+    fn wrap<'py>(
+        &self,
+        py: Python<'py>,
+        positions: PyReadonlyArray2<'py, f64>,
+    ) -> PyResult<Bound<'py, numpy::PyArray2<f64>>> {
+        let x = positions.as_array();
+        if x.ncols() != 2 {
+            return Err(PyValueError::new_err(format!("positions: shape {:?}, expected (n, 2)", x.shape())));
+        }
+        let out = Array2::from_shape_fn((x.nrows(), 2), |(i, a)| self.domain.wrap([x[[i, 0]], x[[i, 1]]])[a]);
+        Ok(out.into_pyarray(py))
+    }
+
+    fn __repr__(&self) -> String {
+        match self.geometry {
+            Geometry::Periodic1d { length } => format!("Domain(periodic-1d, length {length})"),
+            Geometry::Periodic2d { size } => format!("Domain(periodic-2d, {} x {})", size[0], size[1]),
+            Geometry::Disk { radius } => format!("Domain(disk, radius {radius})"),
+        }
+    }
 }
 
 /// One simulation: the Rust `Simulation` behind a Python handle.
@@ -432,5 +525,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(growth_regulation, m)?)?;
     m.add_function(wrap_pyfunction!(node_weight, m)?)?;
     m.add_class::<Engine>()?;
+    m.add_class::<PyDomain>()?;
     Ok(())
 }

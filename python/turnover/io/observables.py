@@ -37,21 +37,6 @@ FORCE = "force unit"
 ENGINE = "h5netcdf"
 
 
-def dimension(config: Config) -> int:
-    """D: 1 for the ring, 2 for the box and the disk."""
-    return 1 if config.geometry["kind"] == "periodic-1d" else 2
-
-
-def measure(config: Config) -> float:
-    """A: the ring's length L (1D), the box's area Lx Ly, or the disk's area pi R_c^2."""
-    g = config.geometry
-    if g["kind"] == "periodic-1d":
-        return float(g["length"])
-    if g["kind"] == "periodic-2d":
-        return float(g["size"][0]) * float(g["size"][1])
-    return math.pi * float(g["radius"]) ** 2
-
-
 def observations_to_dataset(
     observations: Sequence[Mapping[str, Any]],
     config: Config,
@@ -69,8 +54,9 @@ def observations_to_dataset(
     obs = list(observations)
     if not obs:
         raise ValueError("observations_to_dataset needs at least one observation")
-    d = dimension(config)
-    area = measure(config)
+    domain = config.domain
+    d = domain.dimension
+    area = domain.measure
     per_length = f"1/{LENGTH}" if d == 1 else f"1/{LENGTH}^2"
     pressure_units = FORCE if d == 1 else f"{FORCE}/{LENGTH}"
     clones = config.clones
@@ -192,8 +178,8 @@ def observations_to_dataset(
         "i": ("i", ["x", "y"], {"long_name": "tensor row component"}),
         "j": ("j", ["x", "y"], {"long_name": "tensor column component"}),
     }
-    if config.geometry["kind"] == "disk":
-        radius = float(config.geometry["radius"])
+    if config.domain.wall_radius is not None:
+        radius = config.domain.wall_radius
         variables["wall_force_per_length"] = (
             ("time",),
             stack("wall_force", np.float64) / (2 * math.pi * radius),

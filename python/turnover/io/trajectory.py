@@ -38,37 +38,28 @@ BOX_MARGIN = 4.0
 
 
 def box(config: Config) -> tuple[np.ndarray, np.ndarray]:
-    """HOOMD box [Lx, Ly, Lz = 0, 0, 0, 0] and the shift that takes engine coordinates to
-    the box's (after wrapping, for periodic boxes)."""
-    g = config.geometry
-    if g["kind"] == "periodic-1d":
-        lengths = np.array([g["length"], BOX_MARGIN])
-    elif g["kind"] == "periodic-2d":
-        lengths = np.array(g["size"], dtype=np.float64)
-    else:
-        side = 2.0 * g["radius"] + BOX_MARGIN
-        lengths = np.array([side, side])
+    """HOOMD box [Lx, Ly, Lz = 0, 0, 0, 0] and its side lengths: a periodic axis is the
+    period, an open one (the disk, the ring's height) spans the domain plus `BOX_MARGIN`."""
+    domain = config.domain
+    open_side = 2.0 * (domain.wall_radius or 0.0) + BOX_MARGIN
+    lengths = np.array([p if p > 0 else open_side for p in domain.periods])
     return np.array([lengths[0], lengths[1], 0.0, 0.0, 0.0, 0.0]), lengths
 
 
 def positions(nodes: np.ndarray, config: Config) -> np.ndarray:
-    """Node positions (2n, 3) in the HOOMD box, single precision, z = 0."""
+    """Node positions (2n, 3) in the HOOMD box, single precision, z = 0: each periodic axis
+    wrapped into [-L/2, L/2), an open axis as it is (the disk is centred at the origin)."""
     flat = nodes.reshape(-1, 2)
     out = np.zeros((flat.shape[0], 3), dtype=np.float32)
-    kind = config.geometry["kind"]
     _, lengths = box(config)
-    if kind == "disk":
-        out[:, :2] = flat
-        return out
-    periodic = 1 if kind == "periodic-1d" else 2
-    xy = flat.copy()
-    for a in range(periodic):
+    for a, periodic in enumerate(config.domain.periodic):
+        if not periodic:
+            out[:, a] = flat[:, a]
+            continue
         half = np.float32(lengths[a] / 2)
-        shifted = (np.mod(xy[:, a], lengths[a]) - lengths[a] / 2).astype(np.float32)
+        shifted = (np.mod(flat[:, a], lengths[a]) - lengths[a] / 2).astype(np.float32)
         shifted[shifted >= half] = -half  # rounding to float32 may land on +L/2
         out[:, a] = shifted
-    if periodic == 1:
-        out[:, 1] = xy[:, 1]
     return out
 
 

@@ -5,14 +5,22 @@
 
 use turnover_core::domain::{Domain, Vec2};
 use turnover_core::lifecycle::{degradation_scale, growth_regulation, node_weight};
-use turnover_core::params::{CloneSpec, Config, Geometry, GeometryKind};
+use turnover_core::params::{CloneSpec, Config, Geometry};
 use turnover_core::{Cell, Cells};
+
+/// The three kinds of geometry, for tests that loop over them with one size number each.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GeometryKind {
+    Periodic1d,
+    Periodic2d,
+    Disk,
+}
 
 pub fn config(kind: GeometryKind, size: f64, clones: &[f64]) -> Config {
     let geometry = match kind {
-        GeometryKind::Periodic1d => Geometry { kind, length: Some(size), size: None, radius: None },
-        GeometryKind::Periodic2d => Geometry { kind, length: None, size: Some([size, size]), radius: None },
-        GeometryKind::Disk => Geometry { kind, length: None, size: None, radius: Some(size) },
+        GeometryKind::Periodic1d => Geometry::Periodic1d { length: size },
+        GeometryKind::Periodic2d => Geometry::Periodic2d { size: [size, size] },
+        GeometryKind::Disk => Geometry::Disk { radius: size },
     };
     let clones =
         clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
