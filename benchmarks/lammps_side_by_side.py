@@ -1,7 +1,9 @@
 """turnover and LAMMPS side by side on the identical fixed-N system, on this machine, in one run.
 
-The system is the LAMMPS reference benchmark of ../shared/bench/lammps/ (its README.md and
-RESULTS.md): 2D periodic box, cells frozen at full growth (g = 1), Hertz contacts K = 100 between
+The system is the project's LAMMPS reference benchmark in ../shared/bench/lammps/ (its README.md
+and RESULTS.md), a folder beside the repository that is not distributed with it (--lammps-dir
+names another copy); it holds the LAMMPS input, tables, run.sh and start files this script
+needs. 2D periodic box, cells frozen at full growth (g = 1), Hertz contacts K = 100 between
 nodes of different cells, a Hertz-like backbone K_int = 100 inside each cell, overdamped motion
 with mobility 1 per node, explicit Euler, dt = 1e-3. Both programs start from the same LAMMPS
 data files (equil_hz100_3600.data, equil_hz100_14400.data; atom_style bond, each bond is one

@@ -1,5 +1,6 @@
-"""Exact values of model-spec section 11 (T_deg = 10, k_death = 0.01, threshold 0.1), shared by
-the tests of the engine's functions and of their vectorised analysis wrappers."""
+"""Exact values of the table in docs/model.md, Degradation (T_deg = 10, k_death = 0.01,
+threshold 0.1), shared by the tests of the engine's functions and of their vectorised analysis
+wrappers."""
 
 import numpy as np
 

@@ -1,4 +1,4 @@
-"""turnover.analysis.theory against the table of model-spec section 11, vectorised."""
+"""turnover.analysis.theory against the table of docs/model.md, Degradation, vectorised."""
 
 from __future__ import annotations
 
@@ -39,7 +39,7 @@ def test_one_implementation_the_engines():
 
 
 def test_infinite_degradation_factors():
-    """model-spec 11 checks: k_deg = inf gives 1, k_deg = 1/T_deg gives 1/1.1."""
+    """k_deg = inf gives 1, k_deg = 1/T_deg gives 1/1.1 (docs/model.md, Degradation, Limits)."""
     e = np.array([-math.inf, math.inf])
     np.testing.assert_allclose(degradation_rate(e), [0.1, math.inf], rtol=1e-12)
     np.testing.assert_allclose(active_fraction(e), [1 / 1.1, 1.0], rtol=1e-12)
@@ -49,7 +49,7 @@ def test_infinite_degradation_factors():
 
 
 def test_limits_of_the_spec():
-    """model-spec 11 checks: continuous through E = 0, -> 1/T_deg and E/(T_deg ln 10)."""
+    """Continuous through E = 0, -> 1/T_deg and E/(T_deg ln 10) (docs/model.md, Degradation)."""
     e = np.array([-1e-6, 1e-6, -100.0, -1000.0, 100.0, 1000.0])
     expected = [0.1111111, 0.1111111, 0.100105, 0.100011, 4.343, 43.43]
     np.testing.assert_allclose(degradation_rate(e), expected, rtol=2e-4)
@@ -57,7 +57,8 @@ def test_limits_of_the_spec():
 
 
 def test_threshold_time_and_end_points():
-    """1/k_deg = T_deg g_0.1 and S(E, g_0.1) = 0.1; S(E, 0) = 1, S(E, 1) = 0 (model-spec 11)."""
+    """1/k_deg = T_deg g_0.1 and S(E, g_0.1) = 0.1; S(E, 0) = 1, S(E, 1) = 0 (docs/model.md,
+    Degradation)."""
     g_01 = 1.0 / (degradation_rate(E) * 10.0)
     np.testing.assert_allclose(degradation_scale(E, g_01), 0.1, rtol=1e-9)
     np.testing.assert_array_equal(degradation_scale(E, 0.0), 1.0)
@@ -79,7 +80,8 @@ def test_active_density_is_rho_t_times_the_fraction():
     per_e = np.linspace(0.7, 0.9, 9)
     np.testing.assert_allclose(active_density(E, per_e), per_e * active_fraction(E), rtol=1e-15)
     assert active_density(math.inf, rho_t) == rho_t
-    # The spread the paper relies on: about 8.7% between E = -20 and E = 20 (model-spec 11).
+    # The spread the paper relies on: about 8.7% between E = -20 and E = 20 (docs/model.md,
+    # Degradation).
     assert active_density(20.0, 1.0) / active_density(-20.0, 1.0) - 1 == pytest.approx(
         0.087, abs=1e-3
     )

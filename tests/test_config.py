@@ -65,10 +65,10 @@ def test_defaults_come_from_the_rust_parameters():
 
 
 def test_the_defaults_are_the_specs():
-    """Spec section 10 (parameter table) and the issue's config example."""
+    """docs/model.md, Parameters, and the issue's config example."""
     cfg = Config(clones=two_clones())
     m = cfg.model
-    assert cfg.dt == 2e-3  # the one default that departs from the spec's 1e-3: decision 0012
+    assert cfg.dt == 2e-3  # the one default that departs from InPartS' 1e-3: decision 0012
     assert m["node_radius"] == 0.5
     assert m["hertz_stiffness"] == 100.0
     assert m["internal_hardness_factor"] == 1.0

@@ -1,4 +1,5 @@
-"""Little's law in a homeostatic run (spec Q3): the lifecycle end to end.
+"""Little's law in a homeostatic run (paper Eq. (5); docs/model.md, Degradation): the lifecycle
+end to end.
 
 In a homogeneous steady state every dead cell stays "interacting" (S >= 0.1) for 1/k_deg(E) on
 average, so <N_alive> / <N_alive + N_dead(S >= 0.1)> = 1/(1 + k_death/k_deg(E)), whatever the
@@ -53,14 +54,14 @@ def assert_littles_law(e: float, length: float, samples: int, seed: int) -> None
         f"E = {e}: alive/(alive + interacting dead) = {ratio:.5f} +- {error:.5f}, "
         f"theory 1/(1 + k_death/k_deg) = {theory:.5f}"
     )
-    # the homeostatic population of the 1D prototype is ~0.72 alive cells per unit length
-    # (spec 12.3, [PROTOTYPE]); a broad check that the run is homeostatic, not the target
+    # the homeostatic 1D ring holds 0.71 to 0.78 alive cells per unit length (docs/validation.md,
+    # claim 1); a broad check that the run is homeostatic, not the target
     density = counts["alive"].mean() / length
     assert 0.6 < density < 0.85, f"alive per length {density:.3f}"
 
 
 def test_littles_law_e0():
-    """E = 0: theory 1/(1 + 0.01/0.11111) = 0.91743 (spec section 11)."""
+    """E = 0: theory 1/(1 + 0.01/0.11111) = 0.91743 (docs/model.md, Degradation, table)."""
     assert 1.0 / (1.0 + 0.01 / degradation_rate(0.0)) == pytest.approx(0.91743, abs=5e-6)
     assert_littles_law(0.0, length=100.0, samples=1500, seed=1)
 

@@ -1,10 +1,10 @@
 """turnover.io.observables: the Dataset built from observe() sums, its formulas, the netCDF
 round trip.
 
-Formulas (spec section 9): fitness N_clone / N^t; active density alive / A; virial pressure
-P = tr(sum r (x) F + sum b f_s e (x) e) / (D A); stress sigma = -(1/A) sum r (x) F; per annulus
-k the area-weighted sums, local pressure = virial share / (2 A_k); per region the sums over its
-annuli, divided after summing.
+Formulas (docs/output.md, observables.nc): fitness N_clone / N^t; active density alive / A;
+virial pressure P = tr(sum r (x) F + sum b f_s e (x) e) / (D A); stress sigma = -(1/A) sum r (x)
+F; per annulus k the area-weighted sums, local pressure = virial share / (2 A_k); per region the
+sums over its annuli, divided after summing.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from turnover.io.observables import (
     write_observables,
 )
 
-K = 100.0  # Hertz prefactor, spec 3.1
+K = 100.0  # Hertz prefactor, docs/model.md, Contact force
 
 
 def disk(radius: float = 8.0, **fields) -> Config:
@@ -251,7 +251,7 @@ def test_virial_pressure_of_hand_computed_cells(geometry, d, area):
 
 @pytest.mark.parametrize(("offset", "phi"), [(math.pi / 2, -1.0), (0.0, 1.0)])
 def test_nematic_order_of_tangential_and_radial_cells(offset, phi):
-    """Phi = -1 for a ring of tangential cells, +1 for radial ones (spec section 9)."""
+    """Phi = -1 for a ring of tangential cells, +1 for radial ones (paper Eq. (7))."""
     cfg = Config(
         geometry={"kind": "disk", "radius": 25.0},
         clones=two_clones(),

@@ -1,8 +1,9 @@
 """turnover.Simulation: state, determinism, checkpoints, and forces derived by hand.
 
-Force numbers follow spec section 3: F = K W delta^{3/2} with K = 100, W = w(g_i) w(g_j) S_i S_j,
-w(g) = (1 + g)/2, delta = 2R - r, R = 0.5; wall F = K_w w S delta_w^{3/2}, K_w = K;
-backbone f_s = K_int sgn(D) |D|^{3/2}, D = 2R g - b, K_int = K.
+Force numbers follow docs/model.md (Contact force, Wall, Backbone spring): F = K W delta^{3/2}
+with K = 100, W = w(g_i) w(g_j) S_i S_j, w(g) = (1 + g)/2, delta = 2R - r, R = 0.5; wall
+F = K_w w S delta_w^{3/2}, K_w = K; backbone f_s = K_int sgn(D) |D|^{3/2}, D = 2R g - b,
+K_int = K.
 """
 
 from __future__ import annotations
@@ -17,16 +18,17 @@ import pytest
 from conftest import assert_states_identical, two_clones
 from turnover import CheckpointError, Config, ConfigError, Simulation, SimulationError, State
 
-K = 100.0  # Hertz prefactor, spec 3.1 [INFERRED]
+K = 100.0  # Hertz prefactor, docs/model.md, Contact force [INFERRED]
 
 
 def w(g: float) -> float:
-    """Node weight w(g) = (1 + g)/2, spec 3.2."""
+    """Node weight w(g) = (1 + g)/2, docs/model.md, Contact force."""
     return (1.0 + g) / 2.0
 
 
 def s(e: float, g: float) -> float:
-    """Degradation scale S(E, g_deg), spec 6.2 (corrected formula), by hand."""
+    """Degradation scale S(E, g_deg) by hand: docs/model.md, Degradation (paper Eq. (3),
+    corrected)."""
     if e == math.inf:
         return 0.0 if g > 0 else 1.0
     if e == -math.inf:
@@ -71,7 +73,8 @@ def test_new_simulation_holds_the_fill_at_minus_equilibration_time():
     assert sim.dt == cfg.dt
     st = sim.state()
     assert st.time == -20.0
-    # the random fill: round(density * area) cells, all alive, b = 2R g (spec 8, step 1)
+    # the random fill: round(density * area) cells, all alive, b = 2R g (docs/model.md,
+    # Initialisation)
     assert len(st) == sim.cell_count == round(cfg.init["density"] * 12.0 * 12.0)
     assert st.alive.all()
     np.testing.assert_allclose(st.separation, st.growth_progress, atol=1e-15)
@@ -391,7 +394,8 @@ def test_contact_across_the_ring_boundary():
 
 
 def test_wall_pushes_a_node_inward():
-    """Node past the disk wall: F = -K_w w(g) S delta_w^{3/2} x/|x| (spec 3.4), S = 1 alive."""
+    """Node past the disk wall: F = -K_w w(g) S delta_w^{3/2} x/|x| (docs/model.md, Wall), S = 1
+    alive."""
     cfg = box(geometry={"kind": "disk", "radius": 25.0})
     st = cells(
         center=[[0.0, 24.6], [0.0, 0.0]],
@@ -411,7 +415,8 @@ def test_wall_pushes_a_node_inward():
 
 @pytest.mark.parametrize("e", [2.0, -5.0, 0.0, math.inf, -math.inf])
 def test_dead_cell_contact_and_wall_forces_are_scaled_by_s(e):
-    """A dead cell's contacts carry S(E, g_deg), g_deg = (t - t_death)/T_deg (spec 3.5)."""
+    """A dead cell's contacts carry S(E, g_deg), g_deg = (t - t_death)/T_deg (docs/model.md,
+    Dead-cell softening)."""
     clones = [{"name": "D", "degradation_factor": e}, {"name": "A", "degradation_factor": 0.0}]
     arrays, u = contact_pair(phi=1.1, delta=0.12, ga=0.6, gb=0.3, ba=0.6, bb=0.3)
     st = cells(time=5.0, clone=[1, 0], alive=[True, False], death_time=[math.nan, 2.0], **arrays)
@@ -420,7 +425,8 @@ def test_dead_cell_contact_and_wall_forces_are_scaled_by_s(e):
     magnitude = K * w(0.6) * w(0.3) * scale * 0.12**1.5
     np.testing.assert_allclose(f.node_forces[0, 0], -magnitude * u, rtol=1e-9, atol=1e-300)
     np.testing.assert_allclose(f.node_forces[1, 1], magnitude * u, rtol=1e-9, atol=1e-300)
-    # a dead cell's backbone is not scaled (spec 3.5): B is at rest, A is at rest
+    # a dead cell's backbone is not scaled (docs/model.md, Backbone spring): B is at rest, A is at
+    # rest
     np.testing.assert_allclose(f.backbone_force, [0.0, 0.0], atol=1e-12)
 
     # and against the disk wall, S multiplies the wall force as well
@@ -496,8 +502,8 @@ def test_forces_are_permutation_invariant():
 
 
 def test_force_on_a_neighbour_is_continuous_across_a_division():
-    """Spec Q4: a mother node (g = 1, w = 1) becomes two coincident daughter nodes (g = 0,
-    w = 1/2 each); a neighbour touching it feels the same total force, to O(dt)."""
+    """docs/model.md, Division: a mother node (g = 1, w = 1) becomes two coincident daughter
+    nodes (g = 0, w = 1/2 each); a neighbour touching it feels the same total force, to O(dt)."""
     st = cells(
         center=[[5.0, 5.0], [6.4, 5.0]],
         angle=[0.0, 0.0],

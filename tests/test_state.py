@@ -27,7 +27,7 @@ def three_cells(**overrides):
 
 
 def test_nodes_are_derived_from_center_angle_and_separation():
-    """x_P = c + (b/2) e, x_N = c - (b/2) e, e = (cos phi, sin phi) (spec section 2)."""
+    """x_P = c + (b/2) e, x_N = c - (b/2) e, e = (cos phi, sin phi) (docs/model.md, Cell state)."""
     st_ = three_cells()
     assert st_.nodes.shape == (3, 2, 2)
     np.testing.assert_allclose(st_.nodes[0], [[1.25, 2.0], [0.75, 2.0]], atol=1e-15)

@@ -1,4 +1,4 @@
-"""The model's functions against the spec's exact values (spec section 11, Q1 and Q2)."""
+"""The model's functions against exact values (docs/model.md: Degradation, Growth, Units)."""
 
 from __future__ import annotations
 
@@ -25,7 +25,8 @@ def test_spec_table(e, k_deg, active_fraction, s_half):
 
 @pytest.mark.parametrize("e", [row[0] for row in ROWS] + [1e-6, -1e-6, 100.0, -100.0])
 def test_degradation_scale_end_points_and_threshold(e):
-    """S(E, 0) = 1, S(E, 1) = 0, and S = 0.1 at g_0.1 = 1/(k_deg T_deg) (spec Q1, 6.2)."""
+    """S(E, 0) = 1, S(E, 1) = 0, and S = 0.1 at g_0.1 = 1/(k_deg T_deg) (docs/model.md,
+    Degradation)."""
     assert degradation_scale(e, 0.0) == 1.0
     assert degradation_scale(e, 1.0) == pytest.approx(0.0, abs=1e-15)
     g_01 = 1.0 / (degradation_rate(e) * 10.0)
@@ -34,7 +35,8 @@ def test_degradation_scale_end_points_and_threshold(e):
 
 
 def test_degradation_rate_limits():
-    """Spec 11, checks: continuous through 0, 1/T_deg at -inf, E/(T_deg ln 10) at +inf."""
+    """Continuous through 0, 1/T_deg at -inf, E/(T_deg ln 10) at +inf (docs/model.md,
+    Degradation)."""
     assert degradation_rate(1e-6) == pytest.approx(0.1111111, abs=1e-7)
     assert degradation_rate(-1e-6) == pytest.approx(0.1111111, abs=1e-7)
     assert degradation_rate(0.0) == pytest.approx(1.0 / 9.0, rel=1e-12)
@@ -50,7 +52,8 @@ def test_degradation_rate_limits():
 
 
 def test_degradation_scale_infinite_limits():
-    """E = +inf: all structure lost at death; E = -inf: intact until T_deg (spec 6.2)."""
+    """E = +inf: all structure lost at death; E = -inf: intact until T_deg (docs/model.md,
+    Degradation)."""
     for g in (1e-9, 0.3, 0.999):
         assert degradation_scale(math.inf, g) == 0.0
         assert degradation_scale(-math.inf, g) == 1.0
@@ -78,15 +81,15 @@ def test_degradation_rate_increases_with_e(e1, e2):
 
 @pytest.mark.parametrize("steepness", [2.0, 5.0, 10.0])
 def test_growth_regulation_is_one_half_at_the_stall_force(steepness):
-    """G(F_stall) = 1/2 exactly for any lambda (spec 5, Q2)."""
+    """G(F_stall) = 1/2 exactly for any lambda (paper Eq. (2); docs/model.md, Growth)."""
     assert growth_regulation(3.16, steepness=steepness) == 0.5
     assert growth_regulation(3.16) == 0.5
     assert growth_regulation(7.0, stall_force=7.0, steepness=steepness) == 0.5
 
 
 def test_growth_regulation_values():
-    """Spec 5.1 at lambda = 5: G(0.8 F_s) = 0.921, G(0.9 F_s) = 0.760, G(1.1 F_s) = 0.240,
-    G(1.2 F_s) = 0.079, G(0) = 1 - 8e-13."""
+    """docs/model.md, Growth, at lambda = 5: G(0.8 F_s) = 0.921, G(0.9 F_s) = 0.760,
+    G(1.1 F_s) = 0.240, G(1.2 F_s) = 0.079, G(0) = 1 - 8e-13."""
     for ratio, value in [(0.8, 0.921), (0.9, 0.760), (1.1, 0.240), (1.2, 0.079)]:
         assert growth_regulation(ratio * 3.16) == pytest.approx(value, abs=5e-4)
     assert 1.0 - growth_regulation(0.0) == pytest.approx(7.7e-13, rel=0.1)
@@ -97,7 +100,8 @@ def test_growth_regulation_values():
 
 
 def test_homeostatic_force():
-    """gamma G(F_h) = k_death / ln 2 at gamma = 0.1, lambda = 5: F_h = 3.63 (spec 5.1)."""
+    """gamma G(F_h) = k_death / ln 2 at gamma = 0.1, lambda = 5: F_h = 3.63 (docs/model.md,
+    Growth)."""
     lo, hi = 3.16, 5.0
     target = K_DEATH / math.log(2.0) / 0.1
     for _ in range(100):
@@ -107,7 +111,7 @@ def test_homeostatic_force():
 
 
 def test_node_weight():
-    """w(g) = (1 + g)/2 by default (spec 3.2): 1/2 at birth, 1 at division."""
+    """w(g) = (1 + g)/2 by default (docs/model.md, Contact force): 1/2 at birth, 1 at division."""
     assert node_weight(0.0) == 0.5
     assert node_weight(1.0) == 1.0
     assert node_weight(0.5) == 0.75
@@ -116,6 +120,7 @@ def test_node_weight():
 
 
 def test_one_generation():
-    """1 generation = ln 2 / k_death = 69.31; t_f = 5000 is 72.13 generations (spec Q2)."""
+    """1 generation = ln 2 / k_death = 69.31; t_f = 5000 is 72.13 generations (docs/model.md,
+    Units)."""
     assert math.log(2.0) / K_DEATH == pytest.approx(69.31, abs=5e-3)
     assert 5000.0 * K_DEATH / math.log(2.0) == pytest.approx(72.13, abs=5e-3)

@@ -4,9 +4,8 @@ The pages link to source files with relative paths (``../crates/turnover-core/sr
 so that they work when read in the repository. In the site such a link would be a missing
 reference (or a download of a source file); this transform makes it a link to the file in the
 repository named by the Cargo workspace (``[workspace.package] repository``), with a warning
-when the file does not exist. A link to a file outside the repository (the model
-specification in ``shared/``) keeps its text and loses the link, since the site cannot point
-to it.
+when the file does not exist. A link to a file outside the repository keeps its text and
+loses the link, since the site cannot point to it.
 """
 
 from __future__ import annotations

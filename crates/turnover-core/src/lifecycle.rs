@@ -279,7 +279,7 @@ impl Degradations {
 mod tests {
     use super::*;
 
-    /// Spec section 11: (E, k_deg corrected, rho_h / rho_t, S(E, 1/2)).
+    /// The table of docs/model.md, Degradation: (E, k_deg corrected, rho_h / rho_t, S(E, 1/2)).
     const TABLE: [(f64, f64, f64, f64); 9] = [
         (-20.0, 0.10053, 0.90953, 0.99995),
         (-10.0, 0.10106, 0.90996, 0.99331),

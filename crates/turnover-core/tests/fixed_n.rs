@@ -12,7 +12,7 @@ use turnover_core::params::ModelParams;
 use turnover_core::state::sin_cos;
 use turnover_core::Simulation;
 
-/// Spec 4: dphi/dt = mu_phi(b) tau with tau = (b/2) e_perp . (F_P - F_N); mu_phi = mu0/(b^2/2 + R^2)
+/// docs/model.md, Equations of motion: dphi/dt = mu_phi(b) tau with tau = (b/2) e_perp . (F_P - F_N); mu_phi = mu0/(b^2/2 + R^2)
 /// with the disks' own drag, 2 mu0/b^2 without.
 #[test]
 fn angular_velocity_under_a_known_torque_for_both_rotational_mobilities() {

@@ -116,7 +116,7 @@ fn corrupted_checkpoints_are_refused_with_reasons() {
     assert!(checkpoint::decode(&good).is_ok());
 }
 
-/// Spec Q4: across a division the force on a neighbour's node and the sister-sister force equal
+/// docs/model.md, Division: across a division the force on a neighbour's node and the sister-sister force equal
 /// the values before it (to O(dt)); with node weight w = 1 the neighbour's force would double.
 #[test]
 fn forces_are_continuous_across_division() {
