@@ -4,7 +4,9 @@
 //! `cargo run --release --example fixed_n -p turnover-core -- DATA [STEPS] [THREADS...]`
 //!
 //! DATA is a LAMMPS atom_style bond data file (each bond one cell), e.g.
-//! `../shared/bench/lammps/equil_hz100_3600.data`. Cells are frozen at g = 1
+//! `../shared/bench/lammps/equil_hz100_3600.data`, a start packing of the LAMMPS reference
+//! benchmark, which lies beside the repository and is not distributed with it (docs/performance.md,
+//! Side by side with LAMMPS). Cells are frozen at g = 1
 //! (`model.lifecycle = false`) with the node-only rotational mobility. For each thread count it
 //! prints node-steps/s and a hash of the bits of the final state (equal hashes = bit-identical),
 //! then, with `PHASES=1`, the time per step of each phase of a step, measured by calling the
