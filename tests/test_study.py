@@ -246,3 +246,34 @@ def test_the_config_of_a_realisation_is_a_plain_run_config():
     assert isinstance(cfg, Config)
     assert Config.from_toml_text(cfg.to_toml()) == cfg
     assert cfg.run["seed"] == realisation_seed(7, "H=20,L=0", 1)
+
+
+def test_the_format_modules_import_no_workflow_and_stay_light():
+    """turnover.io owns the file formats and never imports the workflow (runner, sweep, study,
+    cli, figures); the study file and the study directory's names import without xarray,
+    dask, h5py or gsd (the command line imports the study module to list its scales)."""
+    import ast
+    import subprocess
+    import sys
+
+    io_dir = Path(__file__).parents[1] / "python" / "turnover" / "io"
+    workflow = {"runner", "sweep", "study", "cli", "figures"}
+    for path in io_dir.glob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            names = []
+            if isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            for name in names:
+                parts = name.split(".")
+                assert not (parts[0] == "turnover" and len(parts) > 1 and parts[1] in workflow), (
+                    f"{path.name} imports {name}"
+                )
+    code = (
+        "import sys, turnover.study, turnover.io.study_dir, turnover.io.run_dir\n"
+        "print(sorted(m for m in ('xarray', 'dask', 'h5py', 'gsd', 'distributed')"
+        " if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"

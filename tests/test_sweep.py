@@ -26,9 +26,9 @@ import turnover
 from turnover import Study, StudyError
 from turnover.cli import main
 from turnover.io.observables import read_observables
-from turnover.io.study_dir import read_index, sha256_file
+from turnover.io.study_dir import FileLock, read_attempts, read_index, sha256_file
 from turnover.study import realisation_seed
-from turnover.sweep import Estimate, _FileLock, read_attempts, sweep
+from turnover.sweep import Estimate, sweep
 
 #: Two pairs x 2 realisations and two homeostasis runs in a 6 x 6 box, t = -2 to 3: about
 #: 0.3 s per run.
@@ -284,7 +284,7 @@ def test_a_changed_result_is_not_taken_as_finished(local_cluster, tmp_path, tiny
 
 
 def test_one_driver_per_study_directory(local_cluster, tiny_toml):
-    lock = _FileLock(local_cluster / ".sweep.lock")
+    lock = FileLock(local_cluster / ".sweep.lock")
     lock.acquire()
     try:
         lock.log({"event": "start", "pid": 4242, "host": "elsewhere", "time": "now"})
@@ -301,7 +301,7 @@ def test_a_locked_run_waits_for_its_holder(sequential, tmp_path, tiny_toml):
     shutil.copytree(sequential, out)
     shutil.rmtree(out / "runs/H=20,L=0/r0000")
     (out / "attempts/H=20,L=0/r0000.jsonl").unlink()
-    lock = _FileLock(out / "attempts/H=20,L=0/r0000.jsonl")
+    lock = FileLock(out / "attempts/H=20,L=0/r0000.jsonl")
     lock.acquire()
     results = {}
     thread = threading.Thread(

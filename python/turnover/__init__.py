@@ -34,21 +34,22 @@ from turnover.simulation import Simulation
 from turnover.state import Forces, State
 
 if TYPE_CHECKING:
-    from turnover.io.study_dir import load_study
+    from turnover.io.run_dir import RunDirectoryError
+    from turnover.io.study_dir import StudyError, load_study
     from turnover.io.trajectory import read_frame
-    from turnover.runner import PopulationWarning, RunDirectoryError, run
-    from turnover.study import Study, StudyError
+    from turnover.runner import PopulationWarning, run
+    from turnover.study import Study
 
 #: Names imported on first use: the run workflow needs xarray and gsd, which take longer to
 #: import than the rest of the package (`turnover --version` should not wait for them).
 _LAZY = {
     "run": "turnover.runner",
-    "RunDirectoryError": "turnover.runner",
+    "RunDirectoryError": "turnover.io.run_dir",
     "PopulationWarning": "turnover.runner",
     "read_frame": "turnover.io.trajectory",
     "load_study": "turnover.io.study_dir",
     "Study": "turnover.study",
-    "StudyError": "turnover.study",
+    "StudyError": "turnover.io.study_dir",
 }
 
 

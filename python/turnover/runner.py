@@ -1,15 +1,9 @@
 """One realization in one run directory: build, step, observe, write, checkpoint, resume.
 
-`run` (exported as `turnover.run`) writes into the directory ``out``:
-
-* ``config.toml``: the resolved config, with the run's seed and final time;
-* ``observables.nc``: the observations (`turnover.io.observables`), rewritten atomically at
-  every checkpoint;
-* ``trajectory.gsd``: snapshots (`turnover.io.trajectory`), only if ``observe.snapshot_every``
-  > 0; append-only, committed at every checkpoint;
-* ``checkpoint.ckpt``: the engine checkpoint (docs/decisions/0006-checkpoint-format.md);
-* ``status.json``: state (running, finished, interrupted, failed), the time of the last
-  checkpoint, seed and version.
+`run` (exported as `turnover.run`) writes a run directory ``out``: config.toml,
+observables.nc, trajectory.gsd (if ``observe.snapshot_every`` > 0), checkpoint.ckpt and
+status.json. `turnover.io.run_dir` owns that format (the file names, status.json, `describe`,
+the in-use check); this module is the run loop.
 
 Observations are taken at the first state and on the grid t = k ``observe.every`` (k an
 integer, t < 0 included), snapshots at the first state and on t = k ``observe.snapshot_every``,
@@ -29,7 +23,6 @@ import json
 import math
 import os
 import signal
-import socket
 import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -40,32 +33,24 @@ import xarray as xr
 
 from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
-from turnover._files import read_json_document
 from turnover._progress import RunProgress
 from turnover._provenance import __version__, git_commit, now
 from turnover._signals import on_stop_signals
-from turnover.config import Config
-from turnover.io import observables, trajectory
+from turnover.config import Config, _flatten
+from turnover.io import observables, run_dir, trajectory
+from turnover.io.run_dir import (
+    CHECKPOINT_FILE,
+    CONFIG_FILE,
+    FAILURE_FILE,
+    OBSERVABLES_FILE,
+    STATUS_FILE,
+    TRAJECTORY_FILE,
+    RunDirectoryError,
+    describe,
+)
 from turnover.simulation import Simulation, _seed
 from turnover.state import State
 
-CONFIG_FILE = "config.toml"
-OBSERVABLES_FILE = "observables.nc"
-TRAJECTORY_FILE = "trajectory.gsd"
-CHECKPOINT_FILE = "checkpoint.ckpt"
-STATUS_FILE = "status.json"
-#: The state at a blow-up, for inspection (`Simulation.load_checkpoint`); not resumed from.
-FAILURE_FILE = "failure.ckpt"
-RUN_FILES = (
-    CONFIG_FILE,
-    OBSERVABLES_FILE,
-    TRAJECTORY_FILE,
-    CHECKPOINT_FILE,
-    STATUS_FILE,
-    FAILURE_FILE,
-)
-#: ``format`` entry of status.json that marks a turnover run directory.
-STATUS_FORMAT = "turnover-run"
 #: Config entries that may differ between a run directory and the config that resumes it:
 #: the seed and final time are the run's own (``seed=``, ``final_time=``), and the thread
 #: count does not change the trajectory.
@@ -95,11 +80,6 @@ class RunInterrupted(KeyboardInterrupt):
     def __init__(self, message: str, signum: int | None) -> None:
         super().__init__(message)
         self.signum = signum
-
-
-class RunDirectoryError(ConfigError):
-    """A run directory cannot be used as asked (exists, is not a run directory, holds a run
-    of another config or seed, or lacks a file that resuming needs)."""
 
 
 def run(
@@ -151,7 +131,7 @@ def run(
         raise ConfigError("resume and overwrite exclude each other: choose one")
     if out.exists() and not out.is_dir():
         raise RunDirectoryError(f"{out}: exists and is not a directory")
-    status = _read_status(out)
+    status = run_dir.read_status(out)
     if config is None:
         if not (resume and status is not None):
             raise ConfigError("a config is needed, except to resume an existing run directory")
@@ -161,7 +141,7 @@ def run(
 
     origin = None if start_from is None else _starting_state(start_from)
     if resume and status is not None:
-        _refuse_if_in_use(out, status)
+        run_dir.refuse_if_in_use(out, status)
         if origin is not None and not _same_origin(status.get("started_from"), origin[1]):
             raise RunDirectoryError(
                 f"{out}: holds a run that did not start from {origin[1]['source']}; resume "
@@ -181,21 +161,21 @@ def run(
         if final_time is None:
             final_time = float(status["final_time"])
     elif resume:
-        if _non_empty(out):
+        if run_dir.non_empty(out):
             raise RunDirectoryError(
                 f"{out}: not a turnover run directory (no {STATUS_FILE}); nothing to resume there"
             )
-    elif _non_empty(out):
+    elif run_dir.non_empty(out):
         if not overwrite:
             raise RunDirectoryError(
                 f"{out}: exists and is not empty; pass --overwrite (overwrite=True) to "
                 "replace the run in it or --resume (resume=True) to continue it"
             )
         if status is not None:
-            _refuse_if_in_use(out, status)
+            run_dir.refuse_if_in_use(out, status)
     job = _Job.fresh(out, config, seed, final_time, origin)  # fails before any deletion
     out.mkdir(parents=True, exist_ok=True)
-    _remove_run_files(out)
+    run_dir.remove_run_files(out)
     job.start()
     job.execute(progress, stop_when)
     return out
@@ -370,7 +350,7 @@ class _Job:
                 raise RunDirectoryError(
                     f"{gsd_path}: cannot be read to resume the run ({e})"
                 ) from None
-        _remove_temporaries(out)
+        run_dir.remove_temporaries(out)
         job = cls(
             out,
             config,
@@ -478,7 +458,7 @@ class _Job:
             raise _Stop
 
     def finished_before(self) -> bool:
-        status = _read_status(self.out)
+        status = run_dir.read_status(self.out)
         return status is not None and status.get("state") == "finished"
 
     def steps_to(self, t: float) -> int:
@@ -594,9 +574,7 @@ class _Job:
         return kept + len(self.observations)
 
     def write_status(self, state: str, **extra: Any) -> None:
-        status = {
-            "format": STATUS_FORMAT,
-            "state": state,
+        fields = {
             "time": self.checkpoint_time,
             "step": self.checkpoint_step,
             "start_time": self.start_time,
@@ -604,20 +582,13 @@ class _Job:
             "seed": self.seed,
             "observations": self.observation_count(),
             "frames": self.frames,
-            "turnover_version": __version__,
-            "git_commit": git_commit(),
-            "updated": now(),
-            "host": socket.gethostname(),
-            "pid": os.getpid(),
-            **extra,
         }
         if self.started_from is not None:
-            status["started_from"] = self.started_from
+            extra["started_from"] = self.started_from
         engine_seed, step_offset, resumes = self.on_disk
         if resumes:
-            status.update(engine_seed=engine_seed, step_offset=step_offset, resumes=resumes)
-        text = json.dumps(status, indent=2) + "\n"
-        atomic_write(self.out / STATUS_FILE, text.encode())
+            extra.update(engine_seed=engine_seed, step_offset=step_offset, resumes=resumes)
+        run_dir.write_status(self.out, state, fields, **extra)
 
 
 _NEVER = 2**62
@@ -689,13 +660,6 @@ def _same_origin(recorded: dict[str, Any] | None, given: dict[str, Any]) -> bool
     return (recorded.get("file"), recorded.get("frame")) == (given["file"], given.get("frame"))
 
 
-def _read_status(out: Path) -> dict[str, Any] | None:
-    """status.json of a run directory, or None if there is none."""
-    return read_json_document(
-        out / STATUS_FILE, RunDirectoryError, STATUS_FORMAT, "turnover run directory"
-    )
-
-
 def _check_resumable(
     out: Path, config: Config, status: dict[str, Any], seed: int | None
 ) -> tuple[int, dict[str, tuple[Any, Any]]]:
@@ -706,7 +670,7 @@ def _check_resumable(
         stored = Config.from_toml(path)
     except ConfigError as e:
         raise RunDirectoryError(f"{path}: cannot be read to resume the run ({e})") from None
-    differing = config_differences(stored, config) - RESUME_FREE_KEYS
+    differing = stored.differences(config) - RESUME_FREE_KEYS
     refused = differing - RESUME_CHANGEABLE_KEYS
     if refused:
         raise RunDirectoryError(
@@ -732,137 +696,4 @@ def _restart_seed(seed: int, step: int) -> int:
     return int.from_bytes(digest[:8], "little") % _TOML_SEED_LIMIT
 
 
-def config_differences(a: Config, b: Config) -> set[str]:
-    """Dotted keys (``model.growth_rate``, ``clones.1.degradation_factor``) whose values
-    differ between two configs, including keys present in only one."""
-    fa, fb = dict(_flatten(a.to_dict())), dict(_flatten(b.to_dict()))
-    return {k for k in fa.keys() | fb.keys() if fa.get(k, _MISSING) != fb.get(k, _MISSING)}
-
-
-_MISSING = object()
-
-
-def _flatten(value: Any, prefix: str = "") -> Iterator[tuple[str, Any]]:
-    if isinstance(value, dict):
-        for k, v in value.items():
-            yield from _flatten(v, f"{prefix}{k}.")
-    elif isinstance(value, list) and any(isinstance(v, dict) for v in value):
-        for k, v in enumerate(value):
-            yield from _flatten(v, f"{prefix}{k}.")
-    else:
-        yield prefix[:-1], value
-
-
-def _refuse_if_in_use(out: Path, status: dict[str, Any]) -> None:
-    """Two processes must not write one run directory: refuse one that a live process on
-    this host has marked as running."""
-    pid = status.get("pid")
-    if status.get("state") != "running" or status.get("host") != socket.gethostname():
-        return
-    if not isinstance(pid, int) or pid == os.getpid() or pid <= 0:
-        return
-    if not _process_alive(pid):
-        return
-    raise RunDirectoryError(
-        f"{out}: in use by a running turnover process (pid {pid}); stop it first"
-    )
-
-
-def _process_alive(pid: int) -> bool:
-    """Whether process `pid` exists and has not exited (a killed process may linger as a
-    zombie until its parent reaps it)."""
-    try:
-        os.kill(pid, 0)
-    except ProcessLookupError:
-        return False
-    except PermissionError:
-        pass  # exists, owned by another user
-    try:
-        stat = Path(f"/proc/{pid}/stat").read_text()
-    except OSError:
-        return True  # no /proc: trust kill(0)
-    return stat.rsplit(")", 1)[-1].split()[0] not in ("Z", "X")
-
-
-def _non_empty(out: Path) -> bool:
-    return out.is_dir() and any(out.iterdir())
-
-
-def _remove_run_files(out: Path) -> None:
-    # the checkpoint first and status.json last: a kill in between leaves a run directory
-    # without a checkpoint, which --resume starts again
-    for name in (CHECKPOINT_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, CONFIG_FILE, STATUS_FILE):
-        (out / name).unlink(missing_ok=True)
-    _remove_temporaries(out)
-
-
-def _remove_temporaries(out: Path) -> None:
-    """Temporary files of atomic writes that a killed process left behind."""
-    for name in RUN_FILES:
-        for tmp in out.glob(f".{name}.*.tmp"):
-            tmp.unlink(missing_ok=True)
-
-
-# --- turnover info -------------------------------------------------------------------------
-
-
-def describe(out: str | os.PathLike[str]) -> dict[str, Any]:
-    """What a run directory holds: its status, config, the number of observations and
-    frames, and the files with their sizes (bytes). Raises RunDirectoryError for a
-    directory that is not a run directory."""
-    out = Path(out)
-    if not out.is_dir():
-        raise RunDirectoryError(f"{out}: no such directory")
-    status = _read_status(out)
-    if status is None:
-        raise RunDirectoryError(f"{out}: not a turnover run directory (no {STATUS_FILE})")
-    config = Config.from_toml(out / CONFIG_FILE)
-    info: dict[str, Any] = {"status": status, "config": config, "files": {}}
-    for name in RUN_FILES:
-        path = out / name
-        if path.exists():
-            info["files"][name] = path.stat().st_size
-    info["observations"] = None
-    info["frames"] = None
-    info["problems"] = []
-    if (out / OBSERVABLES_FILE).exists():
-        try:
-            with xr.open_dataset(out / OBSERVABLES_FILE, engine=observables.ENGINE) as ds:
-                info["observations"] = ds.sizes["time"]
-                if ds.sizes["time"]:
-                    info["observed_times"] = (float(ds.time[0]), float(ds.time[-1]))
-        except (OSError, ValueError) as e:
-            info["problems"].append(f"{OBSERVABLES_FILE} cannot be read ({e})")
-    if (out / TRAJECTORY_FILE).exists():
-        try:
-            info["frames"] = trajectory.frame_count(out / TRAJECTORY_FILE)
-        except (OSError, RuntimeError) as e:
-            info["problems"].append(f"{TRAJECTORY_FILE} cannot be read ({e})")
-    info["recovery"] = recovery_hint(status, config) if status.get("state") == "failed" else None
-    info["in_use"] = False
-    if status.get("state") == "running":
-        try:
-            _refuse_if_in_use(out, status)
-        except RunDirectoryError:
-            info["in_use"] = True
-    return info
-
-
-def recovery_hint(status: dict[str, Any], config: Config) -> str:
-    """What will let a failed run continue: resuming as it is fails at the same step (the
-    run is deterministic), so a changeable entry (`RESUME_CHANGEABLE_KEYS`) must change."""
-    error = str(status.get("error") or "")
-    if "max_cells" in error:
-        limit = int(config.run["max_cells"])
-        return (
-            f"raise run.max_cells (now {limit}) if this size is wanted: --resume --set "
-            f"run.max_cells={10 * limit}; resuming unchanged fails at the same step"
-        )
-    dt = float(config.dt)
-    return (
-        f"resume with a smaller dt (now {dt:g}): --resume --set dt={dt / 2:g} continues from "
-        "the last good checkpoint; resuming unchanged fails at the same step"
-    )
-
-
-__all__ = ["RunDirectoryError", "RunInterrupted", "config_differences", "describe", "run"]
+__all__ = ["RunDirectoryError", "RunInterrupted", "describe", "run"]

@@ -28,7 +28,6 @@ import hashlib
 import itertools
 import math
 import os
-import re
 import sys
 from collections.abc import Iterator, Mapping
 from pathlib import Path, PurePosixPath
@@ -37,6 +36,7 @@ from typing import Any, Literal
 from turnover._core import ConfigError
 from turnover._files import read_text
 from turnover.config import Config, _set_path
+from turnover.io.study_dir import StudyError, label_value, run_path
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -66,14 +66,8 @@ STUDY_KEYS: dict[str, Any] = {
 #: Top-level tables of a study file that are not part of the base config.
 STUDY_TABLES = ("study", "sweep", "scale")
 _SEED_LIMIT = 2**63
-_SAFE = re.compile(r"^[A-Za-z0-9._+-]+$")
 
 Kind = Literal["competition", "homeostasis"]
-
-
-class StudyError(ConfigError):
-    """A study file that cannot be run as written (names the field, the value and what is
-    allowed), or a study directory that does not match the study."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -112,7 +106,7 @@ class Realisation:
     @property
     def run_dir(self) -> PurePosixPath:
         """The run directory relative to the study directory: runs/<label>/<name>."""
-        return PurePosixPath("runs", self.point.label, self.name)
+        return run_path(self.point.label, self.name)
 
     @property
     def id(self) -> str:
@@ -518,28 +512,6 @@ def _get_path(data: Any, dotted: str) -> Any:
     for key in dotted.split("."):
         data = data[int(key)] if isinstance(data, list) else data[key]
     return data
-
-
-def label_value(value: Any, path: str = "", fail: Any = None) -> str:
-    """A value as it appears in a label: the shortest repr of a float without a trailing
-    ".0" (20, 0.05, -inf), true/false, a list joined by "x" (16x16)."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        text = repr(value)
-        return text[:-2] if text.endswith(".0") else text
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, list):
-        return "x".join(label_value(v, path, fail) for v in value)
-    text = str(value)
-    if not _SAFE.match(text):
-        message = (
-            f"sweep.{path}: the value {text!r} cannot name a directory; allowed letters, "
-            "digits and . _ + -"
-        )
-        raise (fail(message) if fail else StudyError(message))
-    return text
 
 
 def _is_int(value: Any) -> bool:

@@ -20,10 +20,12 @@ dies are rescheduled by the scheduler (up to ``distributed.scheduler.allowed-fai
 `ALLOWED_FAILURES` on the local cluster); a task that raises is retried `retries` times. A run
 that fails for good (e.g. a `SimulationError`) is recorded as failed and the others go on.
 
-The driver keeps the study index (index.json, `turnover.io.study_dir`): every run's state and,
-once finished, the SHA-256 of its observables.nc. With ``resume=True`` the finished runs are
-verified against it and skipped; a study resumed with a later ``run.final_time`` continues its
-finished runs from their ends to the new time (the earlier times stay bit for bit).
+The driver keeps the study index (index.json): every run's state and, once finished, the
+SHA-256 of its observables.nc. With ``resume=True`` the finished runs are verified against it
+and skipped; a study resumed with a later ``run.final_time`` continues its finished runs from
+their ends to the new time (the earlier times stay bit for bit). `turnover.io.study_dir` owns
+the study directory's format (its layout, the index, the attempts log and the locks); this
+module is the driver and the executors.
 docs/sweeps.md describes the directory and its guarantees.
 """
 
@@ -31,9 +33,7 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import fcntl
 import hashlib
-import json
 import logging
 import math
 import os
@@ -51,21 +51,19 @@ from typing import Any
 from tqdm import tqdm
 
 from turnover import _progress as progress_lines
-from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
 from turnover._progress import is_terminal
 from turnover._provenance import __version__, git_commit, now
 from turnover._signals import on_stop_signals
+from turnover.io.run_dir import OBSERVABLES_FILE, STATUS_FILE, try_read_status
 from turnover.io.study_dir import (
-    ATTEMPTS_DIR,
-    DRIVER_LOCK,
     INDEX_FILE,
-    INDEX_FORMAT,
-    INDEX_SCHEMA_VERSION,
-    OBSERVABLES_FILE,
-    STUDY_FILE,
-    read_index,
-    read_run_status,
+    STOP_FILE,
+    FileLock,
+    attempts_path,
+    driver_lock,
+    open_index,
+    read_attempts,
     sha256_file,
     write_index,
 )
@@ -82,17 +80,9 @@ ALLOWED_FAILURES = 3
 EVENT_TOPIC = "turnover-sweep"
 #: Least seconds between two progress events of a task (time reached, nodes).
 PROGRESS_EVERY = 2.0
-#: Seconds between two polls of a held lock, and the least between two rewrites of index.json.
-LOCK_POLL = 0.5
+#: The least seconds between two rewrites of index.json.
 INDEX_EVERY = 2.0
 CONNECT_TIMEOUT = 30
-#: Config keys that may differ between a study directory and the study that resumes it
-#: (``run.final_time`` only later: the finished runs are then extended).
-RESUME_FREE_KEYS = frozenset({"threads"})
-EXTENSIBLE_KEY = "run.final_time"
-#: Created in the study directory by a driver that got SIGINT or SIGTERM: every task that sees
-#: it checkpoints its run after the current chunk and returns (removed when a sweep starts).
-STOP_FILE = "stop"
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -167,8 +157,8 @@ def sweep(
         raise StudyError(f"{out}: exists and is not a directory")
     out.mkdir(parents=True, exist_ok=True)
 
-    with _driver_lock(out):
-        index = _open_index(study, out, resume)
+    with driver_lock(out):
+        index = open_index(study, out, resume)
         (out / STOP_FILE).unlink(missing_ok=True)
         runs = list(study.realisations())
         todo = _scan(study, out, runs, index)
@@ -219,11 +209,11 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
 
     root = Path(out)
     path = root / run_dir
-    lock = _FileLock(root / attempts)
+    lock = FileLock(root / attempts)
     waited = lock.acquire(on_wait=lambda owner: _event({"run": run_id, "event": "waiting"}))
     began = time.perf_counter()
     try:
-        before = read_run_status(path)
+        before = try_read_status(path)
         state_before = None if before is None else before.get("state")
         attempt = {
             "pid": os.getpid(),
@@ -301,234 +291,7 @@ def _event(message: dict[str, Any]) -> None:
 _local_events: Any = None
 
 
-class _FileLock:
-    """An exclusive `fcntl.flock` on a file that also logs its owners (JSON lines).
-
-    flock locks are released by the kernel when their holder dies, so a killed worker or
-    driver never leaves a stale lock. They exclude processes on one host; across hosts they
-    hold only where the shared file system implements them (docs/sweeps.md, Locks).
-    """
-
-    def __init__(self, path: Path) -> None:
-        self.path = path
-        self.fd: int | None = None
-
-    def acquire(self, *, blocking: bool = True, on_wait: Any = None) -> float:
-        """Take the lock, polling while another process holds it; returns the seconds
-        waited. With ``blocking=False`` raises `_LockHeld` instead of waiting."""
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
-        began = time.perf_counter()
-        told = False
-        while True:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                break
-            except BlockingIOError:
-                if not blocking:
-                    os.close(fd)
-                    raise _LockHeld(self.owner()) from None
-                if on_wait is not None and not told:
-                    on_wait(self.owner())
-                    told = True
-                time.sleep(LOCK_POLL)
-        self.fd = fd
-        return time.perf_counter() - began
-
-    def log(self, record: dict[str, Any]) -> None:
-        assert self.fd is not None
-        os.write(self.fd, (json.dumps(record) + "\n").encode())
-        os.fsync(self.fd)
-
-    def truncate(self) -> None:
-        assert self.fd is not None
-        os.ftruncate(self.fd, 0)
-
-    def release(self) -> None:
-        if self.fd is not None:
-            fcntl.flock(self.fd, fcntl.LOCK_UN)
-            os.close(self.fd)
-            self.fd = None
-
-    def owner(self) -> dict[str, Any] | None:
-        """The last owner the file names (its last "start" record)."""
-        try:
-            lines = self.path.read_text(encoding="utf-8").splitlines()
-        except OSError:
-            return None
-        for line in reversed(lines):
-            try:
-                record = json.loads(line)
-            except json.JSONDecodeError:
-                continue
-            if isinstance(record, dict) and record.get("event") == "start":
-                return record
-        return None
-
-
-class _LockHeld(Exception):
-    def __init__(self, owner: dict[str, Any] | None) -> None:
-        super().__init__(owner)
-        self.owner = owner
-
-
-def read_attempts(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
-    """The records of an attempts file (attempts/<label>/<r>.jsonl): one "start" and, unless
-    the attempt was killed, one "end" per attempt."""
-    try:
-        lines = Path(path).read_text(encoding="utf-8").splitlines()
-    except FileNotFoundError:
-        return []
-    return [json.loads(line) for line in lines if line.strip()]
-
-
 # --- the driver -----------------------------------------------------------------------------
-
-
-@contextlib.contextmanager
-def _driver_lock(out: Path) -> Iterator[None]:
-    """One driver per study directory at a time."""
-    lock = _FileLock(out / DRIVER_LOCK)
-    try:
-        lock.acquire(blocking=False)
-    except _LockHeld as held:
-        who = held.owner or {}
-        raise StudyError(
-            f"{out}: another sweep is running in it (pid {who.get('pid', '?')} on "
-            f"{who.get('host', '?')} since {who.get('time', '?')}); wait for it or stop it"
-        ) from None
-    try:
-        lock.truncate()
-        lock.log(
-            {"event": "start", "pid": os.getpid(), "host": socket.gethostname(), "time": now()}
-        )
-        yield
-    finally:
-        lock.release()
-
-
-def _open_index(study: Study, out: Path, resume: bool) -> dict[str, Any]:
-    """The index of a new study directory, or that of the study being resumed (with the
-    runs the study adds)."""
-    existing = read_index(out)
-    if existing is None:
-        others = sorted(p.name for p in out.iterdir() if p.name != DRIVER_LOCK)
-        if others:
-            what = "nothing to resume there" if resume else "choose a new directory for the study"
-            raise StudyError(
-                f"{out}: exists, is not empty ({others[0]}, ...) and holds no study "
-                f"({INDEX_FILE}); {what}"
-            )
-        index = _new_index(study)
-        atomic_write(out / STUDY_FILE, study.text.encode())
-        write_index(out, index)
-        return index
-    if not resume:
-        raise StudyError(
-            f"{out}: holds a study already ({INDEX_FILE}); pass --resume (resume=True) to "
-            "continue it, or choose another directory"
-        )
-    _check_same_study(study, existing, out)
-    fresh = _new_index(study)
-    for run_id in fresh["runs"]:
-        if run_id in existing["runs"]:
-            fresh["runs"][run_id] = existing["runs"][run_id]
-    fresh["created"] = existing.get("created", fresh["created"])
-    if study.text != (out / STUDY_FILE).read_text(encoding="utf-8"):
-        atomic_write(out / STUDY_FILE, study.text.encode())
-    return fresh
-
-
-def _new_index(study: Study) -> dict[str, Any]:
-    points = [
-        {
-            "label": p.label,
-            "kind": p.kind,
-            "clones": list(p.clone_names),
-            "degradation_factors": list(p.degradation_factors),
-            "axes": dict(p.axes),
-            "realisations": p.realisations,
-            "config": p.config.to_toml(),
-        }
-        for p in study.points
-    ]
-    runs = {
-        r.id: {
-            "point": r.point.label,
-            "realisation": r.index,
-            "dir": str(r.run_dir),
-            "attempts": _attempts_path(r),
-            "seed": r.seed,
-            "state": "pending",
-            "sha256": None,
-        }
-        for r in study.realisations()
-    }
-    return {
-        "format": INDEX_FORMAT,
-        "schema_version": INDEX_SCHEMA_VERSION,
-        "name": study.name,
-        "seed": study.seed,
-        "scale": study.scale,
-        **({"set": study.overrides} if study.overrides else {}),
-        "created": now(),
-        "points": points,
-        "runs": runs,
-    }
-
-
-def _attempts_path(r: Realisation) -> str:
-    return f"{ATTEMPTS_DIR}/{r.point.label}/{r.name}.jsonl"
-
-
-def _check_same_study(study: Study, existing: dict[str, Any], out: Path) -> None:
-    """Refuse to resume a directory with a study whose runs would differ from its runs."""
-    from turnover.config import Config
-    from turnover.runner import config_differences
-
-    again = f"resume with the study's own file ({out / STUDY_FILE}) or choose a new directory"
-    if existing["seed"] != study.seed:
-        raise StudyError(
-            f"{out}: holds the study with study.seed = {existing['seed']}, not {study.seed}; "
-            f"{again}"
-        )
-    if existing["scale"] != study.scale:
-        raise StudyError(
-            f"{out}: holds the study at scale {existing['scale']!r}, not {study.scale!r}; "
-            f"resume with --scale {existing['scale']} (scale={existing['scale']!r})"
-        )
-    points = {p.label: p for p in study.points}
-    for old in existing["points"]:
-        new = points.get(old["label"])
-        if new is None:
-            raise StudyError(
-                f"{out}: holds the state point {old['label']}, which this study does not have; "
-                f"{again}"
-            )
-        before = Config.from_toml_text(old["config"])
-        differing = config_differences(before, new.config) - RESUME_FREE_KEYS
-        if EXTENSIBLE_KEY in differing:
-            was, now_ = float(before.run["final_time"]), float(new.config.run["final_time"])
-            if now_ < was:
-                raise StudyError(
-                    f"{out}: the state point {old['label']} runs to t = {was:g}; a study "
-                    f"resumed with run.final_time = {now_:g} would shorten it (extending is "
-                    f"allowed, shortening is not); {again}"
-                )
-            differing.discard(EXTENSIBLE_KEY)
-        if differing:
-            raise StudyError(
-                f"{out}: the state point {old['label']} was run with another config (it "
-                f"differs in {', '.join(sorted(differing))}); {again}"
-            )
-    runs = {r.id: r for r in study.realisations()}
-    for run_id, entry in existing["runs"].items():
-        r = runs.get(run_id)
-        if r is None or str(r.run_dir) != entry["dir"] or r.seed != entry["seed"]:
-            raise StudyError(
-                f"{out}: holds the run {run_id}, which this study does not have (or with "
-                f"another directory or seed); {again}"
-            )
 
 
 def _scan(study: Study, out: Path, runs: list[Realisation], index: dict[str, Any]) -> list:
@@ -538,11 +301,11 @@ def _scan(study: Study, out: Path, runs: list[Realisation], index: dict[str, Any
     for r in runs:
         entry = index["runs"][r.id]
         path = out / r.run_dir
-        status = read_run_status(path)
+        status = try_read_status(path)
         if status is None:
             if path.is_dir() and any(path.iterdir()):
                 raise StudyError(
-                    f"{path}: not a turnover run directory (no readable status.json); move it "
+                    f"{path}: not a turnover run directory (no readable {STATUS_FILE}); move it "
                     "away so that the sweep can compute the run"
                 )
             entry["state"] = "pending"
@@ -580,7 +343,7 @@ def _task_arguments(out: Path, r: Realisation) -> dict[str, Any]:
         "out": str(out),
         "run_id": r.id,
         "run_dir": str(r.run_dir),
-        "attempts": _attempts_path(r),
+        "attempts": attempts_path(r.point.label, r.name),
         "config": r.config().to_toml(),
         "seed": r.seed,
     }

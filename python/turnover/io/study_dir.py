@@ -1,56 +1,125 @@
-"""The study directory that `turnover sweep` writes, its index, and `load_study`.
+"""The study directory that `turnover sweep` writes: its layout, index, attempts log and
+locks, and `load_study`.
 
 Layout (docs/sweeps.md)::
 
     DIR/study.toml                         the study file as given
     DIR/index.json                         the study index (below), rewritten atomically
-    DIR/runs/<label>/<r>/                  one run directory per realisation (turnover.run)
+    DIR/runs/<label>/<r>/                  one run directory per realisation
+                                           (turnover.io.run_dir)
     DIR/attempts/<label>/<r>.jsonl         the run's lock (flock) and the log of its attempts
     DIR/.sweep.lock                        held by the driver while a sweep runs
+    DIR/stop                               created by a driver that was asked to stop
 
 index.json holds the study (name, seed, scale), every state point (label, kind, degradation
 factors, sweep-axis values, config) and every run (its directory, seed, state, and for a
 finished run the SHA-256 of its observables.nc). Infinite numbers are written as the strings
-"inf" and "-inf" (JSON has no infinity); ``float()`` reads them back.
+"inf" and "-inf" (JSON has no infinity); ``float()`` reads them back. `open_index` creates
+the index of a new study directory or checks that a study may resume an existing one.
+
+A lock (`FileLock`) is an exclusive `fcntl.flock` on a file that also logs its owners, one
+JSON object a line: the driver's on ``.sweep.lock`` (`driver_lock`), a run's on its attempts
+file, whose "start" and "end" records are the log of the run's attempts (`read_attempts`).
 
 `load_study` stacks the finished runs of one kind into one xarray Dataset over (point,
-realisation), backed by dask arrays read lazily from the run files.
+realisation), backed by dask arrays read lazily from the run files. dask, h5py and xarray are
+imported only there, so that this module, which `turnover.study` imports for its labels and
+errors, is quick to import.
 """
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import hashlib
 import json
 import math
 import os
-from pathlib import Path
-from typing import Any
+import re
+import socket
+import time
+from collections.abc import Callable, Iterator
+from pathlib import Path, PurePosixPath
+from typing import TYPE_CHECKING, Any
 
-import dask
-import dask.array
-import h5py
 import numpy as np
-import xarray as xr
 
 from turnover._atomic import atomic_write
+from turnover._core import ConfigError
 from turnover._files import read_json_document
 from turnover._provenance import __version__, git_commit, now
-from turnover.io.observables import ENGINE
-from turnover.runner import STATUS_FILE, STATUS_FORMAT
-from turnover.study import StudyError, label_value
+from turnover.config import Config
+from turnover.io.run_dir import OBSERVABLES_FILE, try_read_status
+
+if TYPE_CHECKING:
+    import xarray as xr
 
 STUDY_FILE = "study.toml"
 INDEX_FILE = "index.json"
 RUNS_DIR = "runs"
 ATTEMPTS_DIR = "attempts"
+ATTEMPTS_SUFFIX = ".jsonl"
 DRIVER_LOCK = ".sweep.lock"
+#: Created in the study directory by a driver that got SIGINT or SIGTERM: every task that sees
+#: it checkpoints its run after the current chunk and returns (removed when a sweep starts).
+STOP_FILE = "stop"
 #: ``format`` entry of index.json that marks a turnover study directory.
 INDEX_FORMAT = "turnover-study"
 INDEX_SCHEMA_VERSION = 1
-OBSERVABLES_FILE = "observables.nc"
+#: Config keys that may differ between a study directory and the study that resumes it
+#: (``run.final_time`` only later: the finished runs are then extended).
+RESUME_FREE_KEYS = frozenset({"threads"})
+EXTENSIBLE_KEY = "run.final_time"
+#: Seconds between two polls of a held lock.
+LOCK_POLL = 0.5
 #: Realisations per dask chunk of `load_study` (a disk study's per-annulus variables: about
 #: 19 MB per chunk of 100 runs of 1201 observations).
 REALISATION_CHUNK = 100
+#: What a label value may be made of: it names directories.
+_SAFE = re.compile(r"^[A-Za-z0-9._+-]+$")
+
+
+class StudyError(ConfigError):
+    """A study file that cannot be run as written (names the field, the value and what is
+    allowed), or a study directory that does not match the study."""
+
+
+# --- names ---------------------------------------------------------------------------------
+
+
+def label_value(value: Any, path: str = "", fail: Any = None) -> str:
+    """A value as it appears in a label (which names the state point's directories): the
+    shortest repr of a float without a trailing ".0" (20, 0.05, -inf), true/false, a list
+    joined by "x" (16x16). A text that cannot name a directory raises `fail(message)`
+    (default `StudyError`)."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        text = repr(value)
+        return text[:-2] if text.endswith(".0") else text
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, list):
+        return "x".join(label_value(v, path, fail) for v in value)
+    text = str(value)
+    if not _SAFE.match(text):
+        message = (
+            f"sweep.{path}: the value {text!r} cannot name a directory; allowed letters, "
+            "digits and . _ + -"
+        )
+        raise (fail(message) if fail else StudyError(message))
+    return text
+
+
+def run_path(label: str, name: str) -> PurePosixPath:
+    """A run's directory relative to the study directory: runs/<label>/<name>."""
+    return PurePosixPath(RUNS_DIR, label, name)
+
+
+def attempts_path(label: str, name: str) -> str:
+    """A run's attempts file (its lock) relative to the study directory:
+    attempts/<label>/<name>.jsonl."""
+    return f"{ATTEMPTS_DIR}/{label}/{name}{ATTEMPTS_SUFFIX}"
 
 
 def sha256_file(path: str | os.PathLike[str]) -> str:
@@ -107,14 +176,244 @@ def write_index(out: str | os.PathLike[str], index: dict[str, Any]) -> None:
     atomic_write(Path(out) / INDEX_FILE, text.encode())
 
 
-def read_run_status(run_dir: Path) -> dict[str, Any] | None:
-    """status.json of a run directory, or None if there is none (or it is not a run's)."""
-    try:
-        return read_json_document(
-            run_dir / STATUS_FILE, StudyError, STATUS_FORMAT, "turnover run directory"
+# --- creating and resuming the index --------------------------------------------------------
+
+
+def open_index(study: Any, out: Path, resume: bool) -> dict[str, Any]:
+    """The index of a new study directory, or that of the study being resumed (with the
+    runs the study adds). `study` is a `turnover.study.Study`; a new directory gets its
+    study.toml and index.json, and a directory that holds something else, or another study
+    (`RESUME_FREE_KEYS`, `EXTENSIBLE_KEY`), raises `StudyError`."""
+    existing = read_index(out)
+    if existing is None:
+        others = sorted(p.name for p in out.iterdir() if p.name != DRIVER_LOCK)
+        if others:
+            what = "nothing to resume there" if resume else "choose a new directory for the study"
+            raise StudyError(
+                f"{out}: exists, is not empty ({others[0]}, ...) and holds no study "
+                f"({INDEX_FILE}); {what}"
+            )
+        index = new_index(study)
+        atomic_write(out / STUDY_FILE, study.text.encode())
+        write_index(out, index)
+        return index
+    if not resume:
+        raise StudyError(
+            f"{out}: holds a study already ({INDEX_FILE}); pass --resume (resume=True) to "
+            "continue it, or choose another directory"
         )
-    except StudyError:
+    _check_same_study(study, existing, out)
+    fresh = new_index(study)
+    for run_id in fresh["runs"]:
+        if run_id in existing["runs"]:
+            fresh["runs"][run_id] = existing["runs"][run_id]
+    fresh["created"] = existing.get("created", fresh["created"])
+    if study.text != (out / STUDY_FILE).read_text(encoding="utf-8"):
+        atomic_write(out / STUDY_FILE, study.text.encode())
+    return fresh
+
+
+def new_index(study: Any) -> dict[str, Any]:
+    """The index of a `turnover.study.Study` whose runs have not started (all pending)."""
+    points = [
+        {
+            "label": p.label,
+            "kind": p.kind,
+            "clones": list(p.clone_names),
+            "degradation_factors": list(p.degradation_factors),
+            "axes": dict(p.axes),
+            "realisations": p.realisations,
+            "config": p.config.to_toml(),
+        }
+        for p in study.points
+    ]
+    runs = {
+        r.id: {
+            "point": r.point.label,
+            "realisation": r.index,
+            "dir": str(r.run_dir),
+            "attempts": attempts_path(r.point.label, r.name),
+            "seed": r.seed,
+            "state": "pending",
+            "sha256": None,
+        }
+        for r in study.realisations()
+    }
+    return {
+        "format": INDEX_FORMAT,
+        "schema_version": INDEX_SCHEMA_VERSION,
+        "name": study.name,
+        "seed": study.seed,
+        "scale": study.scale,
+        **({"set": study.overrides} if study.overrides else {}),
+        "created": now(),
+        "points": points,
+        "runs": runs,
+    }
+
+
+def _check_same_study(study: Any, existing: dict[str, Any], out: Path) -> None:
+    """Refuse to resume a directory with a study whose runs would differ from its runs."""
+    again = f"resume with the study's own file ({out / STUDY_FILE}) or choose a new directory"
+    if existing["seed"] != study.seed:
+        raise StudyError(
+            f"{out}: holds the study with study.seed = {existing['seed']}, not {study.seed}; "
+            f"{again}"
+        )
+    if existing["scale"] != study.scale:
+        raise StudyError(
+            f"{out}: holds the study at scale {existing['scale']!r}, not {study.scale!r}; "
+            f"resume with --scale {existing['scale']} (scale={existing['scale']!r})"
+        )
+    points = {p.label: p for p in study.points}
+    for old in existing["points"]:
+        new = points.get(old["label"])
+        if new is None:
+            raise StudyError(
+                f"{out}: holds the state point {old['label']}, which this study does not have; "
+                f"{again}"
+            )
+        before = Config.from_toml_text(old["config"])
+        differing = before.differences(new.config) - RESUME_FREE_KEYS
+        if EXTENSIBLE_KEY in differing:
+            was, now_ = float(before.run["final_time"]), float(new.config.run["final_time"])
+            if now_ < was:
+                raise StudyError(
+                    f"{out}: the state point {old['label']} runs to t = {was:g}; a study "
+                    f"resumed with run.final_time = {now_:g} would shorten it (extending is "
+                    f"allowed, shortening is not); {again}"
+                )
+            differing.discard(EXTENSIBLE_KEY)
+        if differing:
+            raise StudyError(
+                f"{out}: the state point {old['label']} was run with another config (it "
+                f"differs in {', '.join(sorted(differing))}); {again}"
+            )
+    runs = {r.id: r for r in study.realisations()}
+    for run_id, entry in existing["runs"].items():
+        r = runs.get(run_id)
+        if r is None or str(r.run_dir) != entry["dir"] or r.seed != entry["seed"]:
+            raise StudyError(
+                f"{out}: holds the run {run_id}, which this study does not have (or with "
+                f"another directory or seed); {again}"
+            )
+
+
+# --- locks and the attempts log -------------------------------------------------------------
+
+
+class FileLock:
+    """An exclusive `fcntl.flock` on a file that also logs its owners (JSON lines).
+
+    flock locks are released by the kernel when their holder dies, so a killed worker or
+    driver never leaves a stale lock. They exclude processes on one host; across hosts they
+    hold only where the shared file system implements them (docs/sweeps.md, Locks).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = path
+        self.fd: int | None = None
+
+    def acquire(
+        self,
+        *,
+        blocking: bool = True,
+        on_wait: Callable[[dict[str, Any] | None], None] | None = None,
+    ) -> float:
+        """Take the lock, polling while another process holds it; returns the seconds
+        waited. With ``blocking=False`` raises `LockHeld` instead of waiting."""
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDWR | os.O_CREAT | os.O_APPEND, 0o644)
+        began = time.perf_counter()
+        told = False
+        while True:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                break
+            except BlockingIOError:
+                if not blocking:
+                    os.close(fd)
+                    raise LockHeld(self.owner()) from None
+                if on_wait is not None and not told:
+                    on_wait(self.owner())
+                    told = True
+                time.sleep(LOCK_POLL)
+        self.fd = fd
+        return time.perf_counter() - began
+
+    def log(self, record: dict[str, Any]) -> None:
+        assert self.fd is not None
+        os.write(self.fd, (json.dumps(record) + "\n").encode())
+        os.fsync(self.fd)
+
+    def truncate(self) -> None:
+        assert self.fd is not None
+        os.ftruncate(self.fd, 0)
+
+    def release(self) -> None:
+        if self.fd is not None:
+            fcntl.flock(self.fd, fcntl.LOCK_UN)
+            os.close(self.fd)
+            self.fd = None
+
+    def owner(self) -> dict[str, Any] | None:
+        """The last owner the file names (its last "start" record)."""
+        try:
+            lines = self.path.read_text(encoding="utf-8").splitlines()
+        except OSError:
+            return None
+        for line in reversed(lines):
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if isinstance(record, dict) and record.get("event") == "start":
+                return record
         return None
+
+
+class LockHeld(Exception):
+    """Another process holds a `FileLock` (`owner`: its last "start" record, if any)."""
+
+    def __init__(self, owner: dict[str, Any] | None) -> None:
+        super().__init__(owner)
+        self.owner = owner
+
+
+def read_attempts(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
+    """The records of an attempts file (attempts/<label>/<r>.jsonl): one "start" and, unless
+    the attempt was killed, one "end" per attempt."""
+    try:
+        lines = Path(path).read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        return []
+    return [json.loads(line) for line in lines if line.strip()]
+
+
+@contextlib.contextmanager
+def driver_lock(out: Path) -> Iterator[None]:
+    """One driver per study directory at a time: hold ``.sweep.lock``, naming this process
+    in it; raises `StudyError` naming the driver that holds it."""
+    lock = FileLock(out / DRIVER_LOCK)
+    try:
+        lock.acquire(blocking=False)
+    except LockHeld as held:
+        who = held.owner or {}
+        raise StudyError(
+            f"{out}: another sweep is running in it (pid {who.get('pid', '?')} on "
+            f"{who.get('host', '?')} since {who.get('time', '?')}); wait for it or stop it"
+        ) from None
+    try:
+        lock.truncate()
+        lock.log(
+            {"event": "start", "pid": os.getpid(), "host": socket.gethostname(), "time": now()}
+        )
+        yield
+    finally:
+        lock.release()
+
+
+# --- reading ---------------------------------------------------------------------------------
 
 
 def describe_study(out: str | os.PathLike[str]) -> dict[str, Any]:
@@ -127,7 +426,7 @@ def describe_study(out: str | os.PathLike[str]) -> dict[str, Any]:
         points[p["kind"]] = points.get(p["kind"], 0) + 1
     states: dict[str, int] = {}
     for entry in index["runs"].values():
-        status = read_run_status(out / entry["dir"])
+        status = try_read_status(out / entry["dir"])
         state = "pending" if status is None else str(status.get("state"))
         states[state] = states.get(state, 0) + 1
     size = sum(f.stat().st_size for f in out.rglob("*") if f.is_file())
@@ -171,6 +470,12 @@ def load_study(
     then those runs are NaN (the integer counts become floating point) and ``finished`` says
     which are real.
     """
+    import dask
+    import dask.array
+    import xarray as xr
+
+    from turnover.io.observables import ENGINE
+
     out = Path(out)
     index = require_index(out)
     kinds = [
@@ -198,7 +503,7 @@ def load_study(
         r = entry["realisation"]
         seeds[i, r] = entry["seed"]
         run_dirs[i, r] = entry["dir"]
-        status = read_run_status(out / entry["dir"])
+        status = try_read_status(out / entry["dir"])
         if status is not None and status.get("state") == "finished":
             finished[i, r] = True
             paths[i][r] = str(out / entry["dir"] / OBSERVABLES_FILE)
@@ -375,6 +680,8 @@ def _read_block(
     NaN for a run that has not finished and at times the point was not observed. Read with
     h5py: an observables.nc variable is an HDF5 dataset of the same name (and reading it
     directly is a hundred times faster than opening the file with xarray)."""
+    import h5py
+
     block = np.full((1, len(paths), length, *rest), np.nan if dtype.kind == "f" else 0, dtype)
     for k, path in enumerate(paths):
         if path is None:
@@ -413,10 +720,22 @@ __all__ = [
     "DRIVER_LOCK",
     "INDEX_FILE",
     "RUNS_DIR",
+    "STOP_FILE",
     "STUDY_FILE",
+    "FileLock",
+    "LockHeld",
+    "StudyError",
+    "attempts_path",
+    "describe_study",
+    "driver_lock",
+    "label_value",
     "load_study",
+    "new_index",
+    "open_index",
+    "read_attempts",
     "read_index",
     "require_index",
+    "run_path",
     "sha256_file",
     "write_index",
 ]
