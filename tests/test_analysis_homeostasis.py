@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 import xarray as xr
 
+from turnover import Config
 from turnover.analysis import active_fraction
 from turnover.analysis.homeostasis import block_average, homeostatic_values, plateau_start
 
@@ -72,7 +73,9 @@ def test_plateau_start_never_settles_is_nan():
     assert math.isnan(plateau_start(series, tolerance=0.01, window=1))
 
 
-def _run(n_time: int = 240, e: float = 20.0) -> xr.Dataset:
+def _run(n_time: int = 240, e: float = 20.0, **model: float) -> xr.Dataset:
+    """A synthetic run of one clone with the config of `model` stored with it, as in
+    observables.nc."""
     t = np.arange(-100.0, -100.0 + 5.0 * n_time, 5.0)
     ramp = np.clip((t + 100.0) / 300.0, 0.0, 1.0)
     alive = 90.0 * ramp + 1.0
@@ -89,7 +92,12 @@ def _run(n_time: int = 240, e: float = 20.0) -> xr.Dataset:
             "virial_pressure": ("time", 3.0 * ramp),
         },
         coords=coords,
+        attrs={"config": _config(e, **model).to_toml()},
     )
+
+
+def _config(e: float, **model: float) -> Config:
+    return Config(clones=[{"name": "A", "degradation_factor": e}], model=model)
 
 
 def test_homeostatic_values_of_a_synthetic_run():
@@ -103,6 +111,22 @@ def test_homeostatic_values_of_a_synthetic_run():
     assert float(out.virial_pressure) == pytest.approx(3.0)
     assert float(out.alive_fraction) == pytest.approx(0.9)
     assert float(out.alive_fraction_theory.sel(clone="A")) == pytest.approx(active_fraction(20.0))
+
+
+def test_the_theory_value_takes_the_model_parameters_of_the_run():
+    """k_death, T_deg and s come from the config stored with the run, or from `config`;
+    without either there is no theory value to give."""
+    model = {"death_rate": 0.02, "degradation_time": 5.0, "effective_removal_threshold": 0.2}
+    expected = 1.0 / (1.0 + 0.02 * 5.0 * math.log(0.2 + 0.8 * math.exp(-20.0)) / -20.0)
+    assert active_fraction(20.0, 0.02, 5.0, 0.2) == pytest.approx(expected, rel=1e-12)
+    stored = homeostatic_values(_run(**model), block=10)
+    assert float(stored.alive_fraction_theory.sel(clone="A")) == pytest.approx(expected)
+    bare = _run()
+    bare.attrs = {}
+    given = homeostatic_values(bare, block=10, config=_config(20.0, **model))
+    assert float(given.alive_fraction_theory.sel(clone="A")) == pytest.approx(expected)
+    with pytest.raises(ValueError, match="no stored config"):
+        homeostatic_values(bare, block=10)
 
 
 def test_homeostatic_values_given_start():

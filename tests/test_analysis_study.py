@@ -12,14 +12,16 @@ import xarray as xr
 from turnover import Config, Simulation, State
 from turnover.analysis.confinement import annulus_radius, radial_profiles
 from turnover.analysis.pid_time import pid_over_time, pid_samples
-from turnover.analysis.tables import homeostasis_table, pair_table
+from turnover.analysis.tables import homeostasis_table, pair_table, point_config
 from turnover.analysis.theory import active_fraction
 from turnover.io.observables import observations_to_dataset
 
 
 def homeostasis_study(levels: dict[float, list[float]], n_time: int = 60) -> xr.Dataset:
     """Homeostasis runs whose series are constant: rho_h = level, P_h = 2 level, virial =
-    3 level, alive fraction 0.9 (90 of 100 interacting cells), in a domain of area 100."""
+    3 level, alive fraction 0.9 (90 of 100 interacting cells), in a domain of area 100; the
+    config stored with them (as `load_study` does) has the engine's default model."""
+    config = Config(clones=[{"name": "A", "degradation_factor": 0.0}])
     e_values = list(levels)
     n_real = max(len(v) for v in levels.values())
     shape = (len(e_values), n_real, n_time)
@@ -49,6 +51,7 @@ def homeostasis_study(levels: dict[float, list[float]], n_time: int = 60) -> xr.
             "finished": (("point", "realisation"), finished),
             "measure": ("point", np.full(len(e_values), 100.0)),
         },
+        attrs={"config": config.to_toml()},
     )
 
 
@@ -67,6 +70,30 @@ def test_homeostasis_table_of_constant_series():
         table["alive_fraction_theory"], active_fraction(np.array([-20.0, 0.0, 20.0])), rtol=1e-12
     )
     assert table["realisations"].values.tolist() == [1, 2, 1]
+
+
+def test_the_theory_of_each_state_point_takes_its_swept_model_parameters():
+    """A study that sweeps model.death_rate: each point's alive_fraction_theory has its own
+    k_death (`point_config`); the table keeps the first point's config for its curves."""
+    study = homeostasis_study({0.0: [1.0], 20.0: [1.5]})
+    study = study.assign_coords({"model.death_rate": ("point", [0.01, 0.02])})
+    assert point_config(study, 1).model["death_rate"] == 0.02
+    assert point_config(study, 1).model["degradation_time"] == 10.0
+    table = homeostasis_table(study)
+    np.testing.assert_allclose(
+        table["alive_fraction_theory"],
+        [active_fraction(0.0, 0.01), active_fraction(20.0, 0.02)],
+        rtol=1e-12,
+    )
+    assert Config.from_toml_text(table.attrs["config"]).model["death_rate"] == 0.01
+    bare = study.copy()
+    bare.attrs = {}
+    with pytest.raises(ValueError, match="no stored config"):
+        homeostasis_table(bare)
+    given = homeostasis_table(bare, config=point_config(study, 1))
+    np.testing.assert_allclose(
+        given["alive_fraction_theory"], active_fraction([0.0, 20.0], 0.02), rtol=1e-12
+    )
 
 
 def test_pair_table_differences_follow_the_homeostasis_table():

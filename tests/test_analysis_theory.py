@@ -15,6 +15,7 @@ from turnover.analysis import (
     degradation_rate,
     degradation_scale,
     generations,
+    model_parameters,
 )
 
 
@@ -72,6 +73,25 @@ def test_parameters_are_passed_through():
     # k_death = k_deg gives one dead (interacting) cell per alive cell.
     assert active_fraction(0.0, death_rate=1.0 / 9.0) == pytest.approx(0.5)
     assert active_fraction(0.0, degradation_time=20.0) == pytest.approx(1 / (1 + 0.01 * 18.0))
+
+
+def test_parameters_left_out_come_from_the_config_or_the_engine():
+    """No default is restated in Python: without a config the engine's defaults
+    (k_death = 0.01, T_deg = 10, s = 0.1), with one its model parameters."""
+    defaults = turnover._core.default_config()["model"]
+    assert model_parameters() == defaults
+    assert (defaults["death_rate"], defaults["degradation_time"]) == (0.01, 10.0)
+    assert defaults["effective_removal_threshold"] == 0.1
+    cfg = turnover.Config(
+        clones=[{"name": "A", "degradation_factor": 0.0}],
+        model={"death_rate": 1.0 / 9.0, "degradation_time": 20.0},
+    )
+    assert model_parameters(cfg) == cfg.model
+    assert degradation_rate(0.0, config=cfg) == pytest.approx(1.0 / 18.0)
+    assert active_fraction(0.0, config=cfg) == pytest.approx(1 / (1 + 2.0))
+    assert active_fraction(0.0, death_rate=0.0, config=cfg) == 1.0  # an argument wins
+    assert active_density(0.0, 3.0, config=cfg) == pytest.approx(1.0)
+    assert generations(math.log(2.0) * 9.0, config=cfg) == pytest.approx(1.0)
 
 
 def test_active_density_is_rho_t_times_the_fraction():

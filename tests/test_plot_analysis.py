@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 
+from turnover import Config
 from turnover.analysis.competition import competition_matrix
 from turnover.plot_analysis import plot_competition_matrix, plot_fitness_series, plot_homeostasis
 
@@ -34,6 +35,10 @@ def test_plot_homeostasis_with_theory_and_infinities(tmp_path):
     assert _is_png(path)
     plain = plot_homeostasis(e[1:4], rho[1:4], err[1:4], tmp_path / "plain.png")
     assert _is_png(plain)
+    # the theory of another model: k_death, T_deg and s from its config
+    other = Config(clones=[{"name": "A", "degradation_factor": 0.0}], model={"death_rate": 0.02})
+    again = plot_homeostasis(e, rho, err, tmp_path / "other.png", theory_rho_t=0.67, config=other)
+    assert _is_png(again)
 
 
 def test_plot_fitness_series(tmp_path):

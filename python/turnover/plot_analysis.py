@@ -20,6 +20,7 @@ from matplotlib.image import AxesImage
 from numpy.typing import ArrayLike
 
 from turnover.analysis.theory import active_fraction
+from turnover.config import Config
 from turnover.plot import save_figure
 
 __all__ = [
@@ -139,9 +140,7 @@ def plot_homeostasis(
     theory_rho_t: float | None = None,
     *,
     ylabel: str = r"$\rho_h$ (1/area)",
-    death_rate: float = 0.01,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    config: Config | None = None,
     dpi: int = 150,
 ) -> Path:
     r"""Draw the measured homeostatic density rho_h(E) with error bars (paper Fig. 3c).
@@ -158,9 +157,9 @@ def plot_homeostasis(
         path: the PNG to write.
         theory_rho_t: rho~_t for the theory curve (same unit), or None for no curve.
         ylabel: the y-axis label (say 1/length for 1D).
-        death_rate: k_death (1/time), for the theory.
-        degradation_time: T_deg (time), for the theory.
-        threshold: s, for the theory.
+        config: the runs' config, whose model parameters (k_death, T_deg, s) give the theory
+            curve (e.g. `turnover.analysis.homeostasis.stored_config` of a homeostasis table);
+            None: the engine's defaults.
         dpi: resolution.
 
     Returns:
@@ -174,9 +173,7 @@ def plot_homeostasis(
         rho_err,
         theory_rho_t,
         ylabel=ylabel,
-        death_rate=death_rate,
-        degradation_time=degradation_time,
-        threshold=threshold,
+        config=config,
     )
     return save_figure(fig, path, dpi)
 
@@ -191,9 +188,7 @@ def draw_homeostasis(
     ylabel: str = r"$\rho_h$ (1/area)",
     label: str = "measured",
     color: str = _MEASURED,
-    death_rate: float = 0.01,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    config: Config | None = None,
 ) -> None:
     """`plot_homeostasis` into an existing Axes (the same arguments, without path and dpi)."""
     e = np.asarray(e_values, dtype=np.float64).ravel()
@@ -207,9 +202,7 @@ def draw_homeostasis(
         finite = e[np.isfinite(e)]
         if finite.size:
             grid = np.linspace(finite.min(), finite.max(), 200)
-            curve = theory_rho_t * np.asarray(
-                active_fraction(grid, death_rate, degradation_time, threshold)
-            )
+            curve = theory_rho_t * np.asarray(active_fraction(grid, config=config))
             ax.plot(
                 grid,
                 curve,
@@ -220,9 +213,7 @@ def draw_homeostasis(
         infinite = e[~np.isfinite(e)]
         if infinite.size:
             xi = np.where(infinite > 0, x_plus, x_minus)
-            yi = theory_rho_t * np.asarray(
-                active_fraction(infinite, death_rate, degradation_time, threshold)
-            )
+            yi = theory_rho_t * np.asarray(active_fraction(infinite, config=config))
             ax.plot(
                 xi,
                 np.atleast_1d(yi),

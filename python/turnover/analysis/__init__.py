@@ -5,7 +5,8 @@ formula comes from (the paper, the model reference docs/model.md, or for the PID
 PID reference docs/pid.md).
 
 * `theory`: the model's closed-form predictions, S(E, g), k_deg(E), the active fraction and
-  density, time in generations.
+  density, time in generations; their model parameters come from a `turnover.Config` (the one
+  stored with a dataset: `stored_config`, `point_config`) or the engine's defaults.
 * `discretize`: binning with the conventions of InformationMeasures.jl.
 * `pid`: partial information decomposition (Williams-Beer I_min), from samples or a table.
 * `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
@@ -18,6 +19,7 @@ PID reference docs/pid.md).
 """
 
 from turnover.analysis.competition import (
+    coarsening_series,
     competition_matrix,
     final_fitness,
     fitness_series,
@@ -25,13 +27,21 @@ from turnover.analysis.competition import (
 )
 from turnover.analysis.confinement import (
     annulus_radius,
+    most_paired_factors,
     radial_fitness_against_all,
     radial_profiles,
+    radial_profiles_by_factor,
+    radial_table,
     region_fitness_series,
 )
 from turnover.analysis.discretize import bayesian_blocks_edges, discretize
 from turnover.analysis.ensemble import ensemble, time_average
-from turnover.analysis.homeostasis import block_average, homeostatic_values, plateau_start
+from turnover.analysis.homeostasis import (
+    block_average,
+    homeostatic_values,
+    plateau_start,
+    stored_config,
+)
 from turnover.analysis.pid import PIDResult, pid, pid_from_pmf
 from turnover.analysis.pid_baselines import (
     PIDNull,
@@ -42,13 +52,20 @@ from turnover.analysis.pid_baselines import (
     pid_permutation_null,
 )
 from turnover.analysis.pid_time import pid_over_time, pid_samples
-from turnover.analysis.tables import homeostasis_table, pair_table
+from turnover.analysis.tables import (
+    homeostasis_table,
+    pair_table,
+    pid_table,
+    point_config,
+    regional_columns,
+)
 from turnover.analysis.theory import (
     active_density,
     active_fraction,
     degradation_rate,
     degradation_scale,
     generations,
+    model_parameters,
 )
 
 __all__ = [
@@ -60,6 +77,7 @@ __all__ = [
     "annulus_radius",
     "bayesian_blocks_edges",
     "block_average",
+    "coarsening_series",
     "competition_matrix",
     "degradation_rate",
     "degradation_scale",
@@ -70,6 +88,8 @@ __all__ = [
     "generations",
     "homeostasis_table",
     "homeostatic_values",
+    "model_parameters",
+    "most_paired_factors",
     "neighbouring_bins",
     "pair_table",
     "pid",
@@ -79,10 +99,16 @@ __all__ = [
     "pid_over_time",
     "pid_permutation_null",
     "pid_samples",
+    "pid_table",
     "plateau_start",
+    "point_config",
     "quadrant_counts",
     "radial_fitness_against_all",
     "radial_profiles",
+    "radial_profiles_by_factor",
+    "radial_table",
     "region_fitness_series",
+    "regional_columns",
+    "stored_config",
     "time_average",
 ]

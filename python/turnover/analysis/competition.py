@@ -9,6 +9,8 @@ dimensions ``point`` (one per pair, coordinates ``E_H`` and ``E_L``) and ``reali
 * `competition_matrix`: final fitness arranged by (E_H, E_L) (paper Fig. 3a,b).
 * `quadrant_counts`: how many pairs fall in each quadrant of fitness against the difference of a
   homeostatic predictor, Delta rho_h or Delta P_h (paper Fig. 3e,f).
+* `coarsening_series`: the interface length per cell and the contact mixing over time, over all
+  runs of a study.
 
 All functions are pure functions of saved data.
 """
@@ -21,7 +23,13 @@ from numpy.typing import ArrayLike
 
 from turnover.analysis.ensemble import ensemble
 
-__all__ = ["competition_matrix", "final_fitness", "fitness_series", "quadrant_counts"]
+__all__ = [
+    "coarsening_series",
+    "competition_matrix",
+    "final_fitness",
+    "fitness_series",
+    "quadrant_counts",
+]
 
 
 def _fitness(ds: xr.Dataset | xr.DataArray, clone: str) -> xr.DataArray:
@@ -184,3 +192,29 @@ def quadrant_counts(
         name="quadrant_counts",
         attrs={"n": int(f.size), "neutral": float(neutral)},
     )
+
+
+def coarsening_series(competition: xr.Dataset) -> xr.Dataset | None:
+    """Coarsening of the clone domains over time: the mean and standard error, over every run
+    of the study (all pairs and realisations together, `ensemble`), of the interface length
+    per cell (`interface_per_cell`, length) and the contact mixing (`contact_mixing`,
+    dimensionless) of docs/output.md.
+
+    Returns:
+        A Dataset over time with ``interface_mean``, ``interface_err``, ``mixing_mean`` and
+        ``mixing_err``, computed; None for runs without contact counts (observables of
+        turnover < 0.2).
+    """
+    if "interface_per_cell" not in competition:
+        return None
+    runs = competition[["interface_per_cell", "contact_mixing"]].stack(run=("point", "realisation"))
+    interface = ensemble(runs["interface_per_cell"], "run")
+    mixing = ensemble(runs["contact_mixing"], "run")
+    return xr.Dataset(
+        {
+            "interface_mean": interface["mean"],
+            "interface_err": interface["err"],
+            "mixing_mean": mixing["mean"],
+            "mixing_err": mixing["err"],
+        }
+    ).compute()

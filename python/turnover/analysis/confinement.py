@@ -16,8 +16,11 @@ from turnover.analysis.ensemble import ensemble, time_average
 
 __all__ = [
     "annulus_radius",
+    "most_paired_factors",
     "radial_fitness_against_all",
     "radial_profiles",
+    "radial_profiles_by_factor",
+    "radial_table",
     "region_fitness_series",
 ]
 
@@ -132,3 +135,31 @@ def radial_fitness_against_all(
     out = xr.concat(rows, "opponent").assign_coords(opponent=opponents).sortby("opponent")
     out = out.drop_vars([c for c in ("point", "E_H", "E_L") if c in out.coords])
     return out.assign_coords(radius=annulus_radius(study)).assign_attrs(degradation_factor=e)
+
+
+def most_paired_factors(study: xr.Dataset, n: int = 2) -> list[float]:
+    """The (at most) `n` degradation factors E that appear in the most non-neutral pairs of a
+    competition study, ties broken towards the larger E; E in no such pair are left out. The
+    clones whose `radial_fitness_against_all` has the most opponents (paper Fig. 4)."""
+    e_h, e_l = study["E_H"].values, study["E_L"].values
+    non_neutral = e_h != e_l
+    counts = {
+        float(e): int(np.sum(((e_h == e) | (e_l == e)) & non_neutral))
+        for e in np.unique(np.concatenate([e_h, e_l]))
+    }
+    return [e for e in sorted(counts, key=lambda e: (-counts[e], -e))[:n] if counts[e]]
+
+
+def radial_profiles_by_factor(homeostasis: xr.Dataset) -> dict[float, xr.Dataset]:
+    """`radial_profiles` of each state point of a homeostasis study, keyed by its E, in the
+    study's order (paper Fig. 5), computed."""
+    return {
+        float(homeostasis["E"].values[p]): radial_profiles(homeostasis.isel(point=p)).compute()
+        for p in range(homeostasis.sizes["point"])
+    }
+
+
+def radial_table(profiles: dict[float, xr.Dataset]) -> xr.Dataset:
+    """The profiles of `radial_profiles_by_factor` as one Dataset over (E, annulus)."""
+    table = xr.concat(list(profiles.values()), "E", coords="minimal", compat="override")
+    return table.assign_coords(E=list(profiles)).drop_vars("point", errors="ignore")

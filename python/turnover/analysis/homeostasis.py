@@ -21,8 +21,9 @@ import xarray as xr
 from numpy.typing import ArrayLike
 
 from turnover.analysis.theory import active_fraction
+from turnover.config import Config
 
-__all__ = ["block_average", "homeostatic_values", "plateau_start"]
+__all__ = ["block_average", "homeostatic_values", "plateau_start", "stored_config"]
 
 
 def _block_average_last_axis(values: np.ndarray, block: int) -> tuple[np.ndarray, np.ndarray]:
@@ -163,6 +164,21 @@ def plateau_start(
     return float(t[last_outside + 1])
 
 
+def stored_config(ds: xr.Dataset) -> Config:
+    """The resolved config stored with a run's observables (attribute ``config``, TOML;
+    docs/output.md), or with a study's Dataset (``load_study``: the config of its first state
+    point, with the values of each swept parameter in the coordinates).
+
+    Raises `ValueError` when `ds` has none (e.g. a Dataset built by hand: pass the config)."""
+    text = ds.attrs.get("config")
+    if not text:
+        raise ValueError(
+            "the Dataset has no stored config (attribute 'config' of observables.nc); pass "
+            "config= (a turnover.Config) for the model parameters"
+        )
+    return Config.from_toml_text(str(text), source="the Dataset's config attribute")
+
+
 def homeostatic_values(
     ds: xr.Dataset,
     t_start: float | None = None,
@@ -170,9 +186,7 @@ def homeostatic_values(
     *,
     tolerance: float = 0.05,
     t_min: float = 0.0,
-    death_rate: float = 0.01,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    config: Config | None = None,
 ) -> xr.Dataset:
     r"""Time-averaged homeostatic density, pressures and alive fraction of one run.
 
@@ -203,9 +217,8 @@ def homeostatic_values(
         tolerance: relative tolerance of the plateau detector.
         t_min: earliest time considered by the detector (0 excludes the equilibration, which
             uses another E; docs/model.md).
-        death_rate: k_death (1/time) for the theory value.
-        degradation_time: T_deg (time) for the theory value.
-        threshold: s = `effective_removal_threshold` for the theory value.
+        config: the run's config, whose model parameters (k_death, T_deg, s) give the theory
+            value; None: the config stored with `ds` (`stored_config`).
 
     Returns:
         A Dataset with the variables above and attributes ``t_start``, ``block``,
@@ -241,7 +254,8 @@ def homeostatic_values(
         out[f"{name}_err"] = err.assign_attrs(units=units[name])
     if "degradation_factor" in ds.coords or "degradation_factor" in ds:
         e = ds["degradation_factor"]
-        theory = active_fraction(np.asarray(e.values), death_rate, degradation_time, threshold)
+        model = config if config is not None else stored_config(ds)
+        theory = active_fraction(np.asarray(e.values), config=model)
         out["alive_fraction_theory"] = xr.DataArray(
             np.asarray(theory, dtype=np.float64).reshape(e.shape), dims=e.dims, coords=e.coords
         ).assign_attrs(units="1")

@@ -11,19 +11,47 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 
 from turnover.analysis.competition import final_fitness
 from turnover.analysis.ensemble import ensemble
-from turnover.analysis.homeostasis import homeostatic_values
+from turnover.analysis.homeostasis import homeostatic_values, stored_config
+from turnover.config import Config
 
-__all__ = ["homeostasis_table", "pair_table"]
+__all__ = [
+    "homeostasis_table",
+    "pair_table",
+    "pid_table",
+    "point_config",
+    "regional_columns",
+]
 
 _VALUES = ("rho_h", "P_h", "virial_pressure", "alive_fraction")
 
 
+def point_config(study: xr.Dataset, point: int) -> Config:
+    """The config of one state point of a study Dataset (``load_study``): the stored config
+    (`stored_config`) with the point's value of each swept model parameter (the coordinates
+    ``model.<key>``, e.g. ``model.death_rate``).
+
+    Raises `ValueError` when the Dataset has no stored config."""
+    config = stored_config(study)
+    swept = {
+        name: study[name].values[point].item()
+        for name in study.coords
+        if str(name).startswith("model.") and study[name].dims == ("point",)
+    }
+    return config.with_values(swept) if swept else config
+
+
 def homeostasis_table(
-    study: xr.Dataset, t_start: float | None = None, block: int = 10, **plateau: float
+    study: xr.Dataset,
+    t_start: float | None = None,
+    block: int = 10,
+    *,
+    config: Config | None = None,
+    **plateau: float,
 ) -> xr.Dataset:
     r"""Homeostatic rho_h, P_h, virial pressure, alive fraction and rho~_t per E.
 
@@ -39,23 +67,29 @@ def homeostasis_table(
         study: homeostasis runs of a study (dims point, realisation, time, clone).
         t_start: start of the averages (time unit); None detects each run's plateau.
         block: samples per block.
+        config: the config whose model parameters give alive_fraction_theory; None: each
+            state point's own (`point_config`, from the config stored with `study`).
         **plateau: tolerance, t_min, ... passed to `homeostatic_values`.
 
     Returns:
         A Dataset over ``E`` (sorted) with ``<name>`` and ``<name>_err`` for rho_h (1/length or
         1/area), P_h (force), virial_pressure, alive_fraction (1), alive_fraction_theory,
-        rho_t, and the attribute ``t_start`` (per E, the earliest start used).
+        rho_t, and the attributes ``t_start`` (per E, the earliest start used) and ``config``
+        (the TOML of the first state point's config, for the theory curves drawn with it).
     """
     if "E" not in study.coords:
         raise ValueError("homeostasis_table needs the homeostasis runs of a study (coord E)")
     rows = []
+    first: Config | None = None
     for p in range(study.sizes["point"]):
+        model = config if config is not None else point_config(study, p)
+        first = first if first is not None else model
         runs = []
         for r in range(study.sizes["realisation"]):
             if not bool(study["finished"].isel(point=p, realisation=r)):
                 continue
             run = study.isel(point=p, realisation=r).load()
-            values = homeostatic_values(run, t_start, block, **plateau)
+            values = homeostatic_values(run, t_start, block, config=model, **plateau)
             window = run.sel(time=slice(values.attrs["t_start"], None))
             area = float(study["measure"].values[p])
             rho_t = window["count_interacting"].sum("clone").mean("time") / area
@@ -87,7 +121,19 @@ def homeostasis_table(
         rows.append(row.expand_dims(E=[float(study["E"].values[p])]))
     if not rows:
         raise ValueError("no finished homeostasis run")
-    return xr.concat(rows, "E").sortby("E")
+    table = xr.concat(rows, "E").sortby("E")
+    if first is not None:
+        table.attrs["config"] = first.to_toml()
+    return table
+
+
+def regional_columns(table: xr.Dataset) -> tuple[xr.Dataset, xr.Dataset | None]:
+    """A `homeostasis_table` split into its values for the whole domain and, in the disk, its
+    per-region values (the variables with a ``region`` dimension; None without regions)."""
+    whole = table.drop_dims("region", errors="ignore")
+    if "region" not in table.dims:
+        return whole, None
+    return whole, table[[v for v in table.data_vars if "region" in table[v].dims]]
 
 
 def pair_table(
@@ -122,3 +168,13 @@ def _lookup(values: xr.DataArray, e: xr.DataArray) -> np.ndarray:
     """values (dim E) at each E of `e`, NaN where absent."""
     table = dict(zip(values["E"].values.tolist(), values.values.tolist(), strict=True))
     return np.array([table.get(float(x), math.nan) for x in e.values], dtype=np.float64)
+
+
+def pid_table(result: xr.Dataset) -> pd.DataFrame:
+    """A `pid_over_time` result as a table: columns `atom`, `atom_null_lo`, `atom_null_hi`,
+    `atom_null_mean` (bits) for each atom, one row per time."""
+    parts = [result["value"].to_pandas()]
+    for name in ("null_lo", "null_hi", "null_mean"):
+        part = result[name].to_pandas()
+        parts.append(part.rename(columns=lambda atom, name=name: f"{atom}_{name}"))
+    return pd.concat(parts, axis=1)

@@ -5,6 +5,12 @@ functions `turnover.degradation_scale` and `turnover.degradation_rate` (crates/t
 `lifecycle.rs`) element by element, so there is one implementation of each formula. This module
 adds only what follows from them by arithmetic.
 
+The model parameters (k_death = `model.death_rate`, T_deg = `model.degradation_time`, s =
+`model.effective_removal_threshold`) are not restated here: a parameter left out is taken from
+`config` (the `turnover.Config` of the run, e.g. the one stored with its observables), and
+without a config from the engine's defaults (`turnover._core.default_config()`, docs/model.md,
+Parameters); `model_parameters` gives them.
+
 Units: time in the unit where k_death = 0.01 and T_deg = 10 (docs/model.md, Units); densities in
 cells per unit length (1D) or per unit area (2D), the unit length being the node diameter.
 E = +inf and E = -inf are allowed everywhere (model reference, Degradation: the paper's SM runs
@@ -14,12 +20,17 @@ them).
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from turnover._core import default_config
 from turnover._core import degradation_rate as _degradation_rate
 from turnover._core import degradation_scale as _degradation_scale
+
+if TYPE_CHECKING:
+    from turnover.config import Config
 
 __all__ = [
     "active_density",
@@ -27,10 +38,23 @@ __all__ = [
     "degradation_rate",
     "degradation_scale",
     "generations",
+    "model_parameters",
 ]
 
 _scale = np.vectorize(_degradation_scale, otypes=[np.float64])
 _rate = np.vectorize(_degradation_rate, otypes=[np.float64])
+
+
+def model_parameters(config: Config | None = None) -> dict[str, Any]:
+    """The model parameters (the ``[model]`` table, docs/model.md, Parameters) of `config`, or
+    the engine's defaults (`turnover._core.default_config()`) when `config` is None."""
+    return config.model if config is not None else default_config()["model"]
+
+
+def _parameter(value: float | None, name: str, config: Config | None) -> float:
+    """`value`, or when it is None the model parameter `name` of `config` (or the engine's
+    default)."""
+    return float(model_parameters(config)[name]) if value is None else float(value)
 
 
 def _result(values: np.ndarray) -> np.ndarray | float:
@@ -65,8 +89,10 @@ def degradation_scale(degradation_factor: ArrayLike, g: ArrayLike) -> np.ndarray
 
 def degradation_rate(
     degradation_factor: ArrayLike,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    degradation_time: float | None = None,
+    threshold: float | None = None,
+    *,
+    config: Config | None = None,
 ) -> np.ndarray | float:
     r"""Effective degradation rate k_deg(E), elementwise.
 
@@ -83,21 +109,28 @@ def degradation_rate(
 
     Args:
         degradation_factor: E (dimensionless), any values except NaN.
-        degradation_time: T_deg (time).
-        threshold: s, the S below which a dead cell counts as effectively removed.
+        degradation_time: T_deg (time); None: `model.degradation_time` of `config`.
+        threshold: s, the S below which a dead cell counts as effectively removed; None:
+            `model.effective_removal_threshold` of `config`.
+        config: the config whose model parameters fill in those left out (None: the engine's
+            defaults).
 
     Returns:
         k_deg (1/time), shaped like E; a float for a scalar E.
     """
     e = np.asarray(degradation_factor, dtype=np.float64)
-    return _result(_rate(e, degradation_time, threshold))
+    t_deg = _parameter(degradation_time, "degradation_time", config)
+    s = _parameter(threshold, "effective_removal_threshold", config)
+    return _result(_rate(e, t_deg, s))
 
 
 def active_fraction(
     degradation_factor: ArrayLike,
-    death_rate: float = 0.01,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    death_rate: float | None = None,
+    degradation_time: float | None = None,
+    threshold: float | None = None,
+    *,
+    config: Config | None = None,
 ) -> np.ndarray | float:
     r"""Predicted fraction of the interacting cells that are alive, rho_h / rho~_t.
 
@@ -114,23 +147,31 @@ def active_fraction(
 
     Args:
         degradation_factor: E (dimensionless).
-        death_rate: k_death (1/time).
-        degradation_time: T_deg (time).
-        threshold: s, the S that defines k_deg and the interacting cells.
+        death_rate: k_death (1/time); None: `model.death_rate` of `config`.
+        degradation_time: T_deg (time); None: `model.degradation_time` of `config`.
+        threshold: s, the S that defines k_deg and the interacting cells; None:
+            `model.effective_removal_threshold` of `config`.
+        config: the config whose model parameters fill in those left out (None: the engine's
+            defaults).
 
     Returns:
         rho_h / rho~_t (dimensionless), shaped like E; a float for a scalar E.
     """
-    k_deg = np.asarray(degradation_rate(degradation_factor, degradation_time, threshold))
-    return _result(1.0 / (1.0 + death_rate / k_deg))
+    k_deg = np.asarray(
+        degradation_rate(degradation_factor, degradation_time, threshold, config=config)
+    )
+    k_death = _parameter(death_rate, "death_rate", config)
+    return _result(1.0 / (1.0 + k_death / k_deg))
 
 
 def active_density(
     degradation_factor: ArrayLike,
     interacting_density: ArrayLike,
-    death_rate: float = 0.01,
-    degradation_time: float = 10.0,
-    threshold: float = 0.1,
+    death_rate: float | None = None,
+    degradation_time: float | None = None,
+    threshold: float | None = None,
+    *,
+    config: Config | None = None,
 ) -> np.ndarray | float:
     r"""Predicted homeostatic active density rho_h(E) from the interacting density rho~_t.
 
@@ -148,18 +189,24 @@ def active_density(
         degradation_factor: E (dimensionless).
         interacting_density: rho~_t, alive cells plus dead cells with S >= s, per unit length
             (1D) or area (2D); broadcast against E.
-        death_rate: k_death (1/time).
-        degradation_time: T_deg (time).
-        threshold: s.
+        death_rate: k_death (1/time); None: `model.death_rate` of `config`.
+        degradation_time: T_deg (time); None: `model.degradation_time` of `config`.
+        threshold: s; None: `model.effective_removal_threshold` of `config`.
+        config: the config whose model parameters fill in those left out (None: the engine's
+            defaults).
 
     Returns:
         rho_h in the unit of ``interacting_density``, shaped like ``np.broadcast(E, rho~_t)``.
     """
-    fraction = active_fraction(degradation_factor, death_rate, degradation_time, threshold)
+    fraction = active_fraction(
+        degradation_factor, death_rate, degradation_time, threshold, config=config
+    )
     return _result(np.asarray(interacting_density, dtype=np.float64) * fraction)
 
 
-def generations(t: ArrayLike, death_rate: float = 0.01) -> np.ndarray | float:
+def generations(
+    t: ArrayLike, death_rate: float | None = None, *, config: Config | None = None
+) -> np.ndarray | float:
     r"""Time in generations, t k_death / ln 2.
 
     One generation is ln 2 / k_death, the mean time over which a homeostatic population (births
@@ -170,9 +217,12 @@ def generations(t: ArrayLike, death_rate: float = 0.01) -> np.ndarray | float:
 
     Args:
         t: time (time units).
-        death_rate: k_death (1/time).
+        death_rate: k_death (1/time); None: `model.death_rate` of `config`.
+        config: the config whose model parameters fill in those left out (None: the engine's
+            defaults).
 
     Returns:
         t in generations (dimensionless), shaped like t; a float for a scalar t.
     """
-    return _result(np.asarray(t, dtype=np.float64) * death_rate / math.log(2.0))
+    k_death = _parameter(death_rate, "death_rate", config)
+    return _result(np.asarray(t, dtype=np.float64) * k_death / math.log(2.0))

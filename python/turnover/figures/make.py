@@ -18,25 +18,33 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from turnover._atomic import atomic_write
 from turnover._provenance import __version__, git_commit, now
-from turnover.analysis.competition import fitness_series
+from turnover.analysis.competition import coarsening_series, fitness_series
 from turnover.analysis.confinement import (
+    most_paired_factors,
     radial_fitness_against_all,
-    radial_profiles,
+    radial_profiles_by_factor,
+    radial_table,
     region_fitness_series,
 )
-from turnover.analysis.ensemble import ensemble
 from turnover.analysis.pid_time import pid_over_time, pid_samples
-from turnover.analysis.tables import homeostasis_table, pair_table
+from turnover.analysis.tables import (
+    homeostasis_table,
+    pair_table,
+    pid_table,
+    point_config,
+    regional_columns,
+)
 from turnover.config import Config
 from turnover.figures import paper
 from turnover.figures.movie import movie
+from turnover.io.run_dir import CONFIG_FILE, TRAJECTORY_FILE
 from turnover.io.study_dir import axis_value, load_study, require_index
 from turnover.io.trajectory import frame_count, read_frame
+from turnover.state import State
 from turnover.study import StudyError
 
 __all__ = ["FigureReport", "make_figures"]
@@ -119,7 +127,7 @@ def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study
         str(first.attrs["geometry"]),
         loaded["homeostasis"],
         loaded["competition"],
-        Config.from_toml_text(first.attrs["config"]),
+        point_config(first, 0),
     )
 
 
@@ -168,9 +176,9 @@ def _snapshot_run(study: _Study) -> tuple[Path, Config] | None:
                 if not bool(ds["finished"].values[p, r]):
                     continue
                 run = study.path / str(ds["run_dir"].values[p, r])
-                gsd = run / "trajectory.gsd"
+                gsd = run / TRAJECTORY_FILE
                 if gsd.exists() and frame_count(gsd) > 0:
-                    return run, Config.from_toml(run / "config.toml")
+                    return run, Config.from_toml(run / CONFIG_FILE)
     return None
 
 
@@ -212,7 +220,74 @@ def make_figures(
     Raises `StudyError` for a study directory that cannot be read or a non-empty `out`
     without `overwrite`.
     """
-    out = Path(out)
+    out = _figure_directory(Path(out), overwrite)
+    report = FigureReport(out)
+    # steps: load each study, analyse each geometry, the figures, the PID of each sample set
+    say = _Progress(progress, 2 * len(studies) + len(_FIGURES))
+    ordered = _load_studies(studies, report, select or {}, say)
+    say.planned = len(studies) + len(ordered) + len(_FIGURES)
+    say.planned += sum(len(_pid_regions(s)) for s in ordered if _has_pid_runs(s))
+    out.mkdir(parents=True, exist_ok=True)
+    _remove_earlier_figures(out)
+    figures = _Figures(
+        out,
+        report,
+        ordered,
+        say,
+        pid_times=pid_times,
+        pid_permutations=pid_permutations,
+        pid_definition=pid_definition,
+        movie_frames=movie_frames,
+    )
+    for study in ordered:
+        say(f"analysing {study.geometry}")
+        _analyse(figures, study)
+    for name, draw in _FIGURES.items():
+        _write(figures, name, draw)
+    _write_record(figures)
+    return report
+
+
+class _Progress:
+    """`make_figures`' progress callback with the number of steps planned so far."""
+
+    def __init__(self, progress: Callable[[str, int], None] | None, planned: int) -> None:
+        self.progress = progress
+        self.planned = planned
+
+    def __call__(self, text: str) -> None:
+        if self.progress is not None:
+            self.progress(text, self.planned)
+
+
+@dataclass
+class _Figures:
+    """What the figure functions share: where they write, the report, the studies ordered by
+    geometry, their analyses (filled by `_analyse`) and the options of `make_figures`."""
+
+    out: Path
+    report: FigureReport
+    studies: list[_Study]
+    say: _Progress
+    pid_times: int
+    pid_permutations: int
+    pid_definition: str
+    movie_frames: int
+    #: Per geometry: `homeostasis_table`, `pair_table`, `fitness_series`, `coarsening_series`.
+    homeostasis: dict[str, xr.Dataset] = field(default_factory=dict)
+    pairs: dict[str, xr.Dataset] = field(default_factory=dict)
+    series: dict[str, xr.Dataset] = field(default_factory=dict)
+    coarsening: dict[str, xr.Dataset] = field(default_factory=dict)
+
+    def study(self, geometry: str) -> _Study | None:
+        return next((s for s in self.studies if s.geometry == geometry), None)
+
+    def csv(self, table: Any, name: str) -> None:
+        _csv(table, self.out / name, self.report)
+
+
+def _figure_directory(out: Path, overwrite: bool) -> Path:
+    """`out`, if the figures may be written into it."""
     if out.exists() and not out.is_dir():
         raise StudyError(f"{out}: exists and is not a directory")
     if not overwrite and out.is_dir() and any(out.iterdir()):
@@ -221,261 +296,268 @@ def make_figures(
             f"figures in it (the files its {RECORD_FILE} lists are removed), or choose a new "
             "directory"
         )
-    report = FigureReport(out)
-    # steps: load each study, analyse each geometry, the figures, the PID of each sample set
-    planned = 2 * len(studies) + len(_FIGURE_STEPS)
+    return out
 
-    def say(text: str) -> None:
-        if progress is not None:
-            progress(text, planned)
 
+def _load_studies(
+    studies: Sequence[str | os.PathLike[str]],
+    report: FigureReport,
+    select: Mapping[str, str],
+    say: _Progress,
+) -> list[_Study]:
+    """The studies, one per geometry (a second one is noted and left out), in the order of
+    `paper.GEOMETRY_LABELS`."""
     by_geometry: dict[str, _Study] = {}
     for path in map(Path, studies):
         say(f"loading {path}")
-        study = _load(path, report, select or {})
+        study = _load(path, report, select)
         if study.geometry in by_geometry:
             report.notes.append(f"{path}: a second {study.geometry} study; only the first is used")
             continue
         by_geometry[study.geometry] = study
-    ordered = [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
-    planned = len(studies) + len(ordered) + len(_FIGURE_STEPS)
-    planned += sum(
-        3 if s.geometry == "disk" else 1
-        for s in ordered
-        if s.competition is not None and s.homeostasis is not None
-    )
-    out.mkdir(parents=True, exist_ok=True)
-    _remove_earlier_figures(out)
+    return [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
 
-    def write(name: str, make: Callable[[], Path | None]) -> None:
-        assert name in _FIGURE_STEPS, name
-        say(name)
-        start = time.perf_counter()
-        try:
-            path = make()
-        except _Skip as e:
-            report.skipped.append((name, str(e)))
-            return
-        if path is not None:
-            report.written.append((path, time.perf_counter() - start))
-            if path.suffix == ".png" and path.with_suffix(".pdf").exists():
-                report.written.append((path.with_suffix(".pdf"), 0.0))
 
-    # analyses
-    homeo, pairs, series, coarsening = {}, {}, {}, {}
-    for s in ordered:
-        say(f"analysing {s.geometry}")
-        if s.homeostasis is not None:
-            homeo[s.geometry] = homeostasis_table(s.homeostasis)
-            table = homeo[s.geometry]
-            _csv(
-                table.drop_dims("region", errors="ignore"),
-                out / f"homeostasis-{s.geometry}.csv",
-                report,
-            )
-            if "region" in table.dims:
-                regional = table[[v for v in table.data_vars if "region" in table[v].dims]]
-                _csv(regional, out / f"homeostasis-regions-{s.geometry}.csv", report)
-        if s.competition is not None:
-            pairs[s.geometry] = pair_table(s.competition, homeo.get(s.geometry))
-            _csv(pairs[s.geometry], out / f"pairs-{s.geometry}.csv", report)
-            series[s.geometry] = fitness_series(s.competition).compute()
-            if "interface_per_cell" in s.competition:
-                runs = s.competition[["interface_per_cell", "contact_mixing"]].stack(
-                    run=("point", "realisation")
-                )
-                interface = ensemble(runs["interface_per_cell"], "run")
-                mixing = ensemble(runs["contact_mixing"], "run")
-                coarsening[s.geometry] = xr.Dataset(
-                    {
-                        "interface_mean": interface["mean"],
-                        "interface_err": interface["err"],
-                        "mixing_mean": mixing["mean"],
-                        "mixing_err": mixing["err"],
-                    }
-                ).compute()
+def _analyse(figures: _Figures, study: _Study) -> None:
+    """The analyses of one study that the figures draw, and their tables (CSV)."""
+    geometry = study.geometry
+    if study.homeostasis is not None:
+        table = homeostasis_table(study.homeostasis)
+        figures.homeostasis[geometry] = table
+        whole, regional = regional_columns(table)
+        figures.csv(whole, f"homeostasis-{geometry}.csv")
+        if regional is not None:
+            figures.csv(regional, f"homeostasis-regions-{geometry}.csv")
+    if study.competition is not None:
+        pairs = pair_table(study.competition, figures.homeostasis.get(geometry))
+        figures.pairs[geometry] = pairs
+        figures.csv(pairs, f"pairs-{geometry}.csv")
+        figures.series[geometry] = fitness_series(study.competition).compute()
+        coarsening = coarsening_series(study.competition)
+        if coarsening is not None:
+            figures.coarsening[geometry] = coarsening
 
-    write(
-        "fig1-model-functions.png",
-        lambda: paper.model_functions_figure(
-            out / "fig1-model-functions.png", ordered[0].config if ordered else None
-        ),
-    )
 
-    def fig2() -> Path:
-        if not series:
-            raise _Skip("no competition runs")
-        snap = None
-        for s in sorted(ordered, key=lambda s: _SNAPSHOT_ORDER.index(s.geometry)):
-            found = _snapshot_run(s)
-            if found is not None:
-                run, cfg = found
-                state = read_frame(run / "trajectory.gsd", -1)
-                snap = (
-                    state,
-                    cfg,
-                    f"{paper.GEOMETRY_LABELS[s.geometry]}, {run.parent.name}, t = {state.time:g}",
-                )
-                break
-        if snap is None:
-            report.skipped.append(
-                (
-                    "fig2 panel (a) snapshot",
-                    "no run has a trajectory ([observe] snapshot_every = 0)",
-                )
-            )
-        return paper.snapshot_fitness_figure(out / "fig2-snapshot-fitness.png", snap, series)
+def _write(figures: _Figures, name: str, draw: Callable[[_Figures], Path | None]) -> None:
+    """One figure step: draw it, and record the files written (or why it was skipped)."""
+    report = figures.report
+    figures.say(name)
+    start = time.perf_counter()
+    try:
+        path = draw(figures)
+    except _Skip as e:
+        report.skipped.append((name, str(e)))
+        return
+    if path is not None:
+        report.written.append((path, time.perf_counter() - start))
+        if path.suffix == ".png" and path.with_suffix(".pdf").exists():
+            report.written.append((path.with_suffix(".pdf"), 0.0))
 
-    write("fig2-snapshot-fitness.png", fig2)
 
-    def fig3() -> Path:
-        if not homeo and not pairs:
-            raise _Skip("no finished runs")
-        return paper.homeostasis_competition_figure(
-            out / "fig3-homeostasis-competition.png", homeo, pairs
-        )
-
-    write("fig3-homeostasis-competition.png", fig3)
-
-    def alive() -> Path:
-        if not homeo:
-            raise _Skip("no homeostasis runs")
-        return paper.alive_fraction_figure(out / "alive-fraction.png", homeo)
-
-    write("alive-fraction.png", alive)
-    disk = by_geometry.get("disk")
-
-    def fig4() -> Path:
-        if disk is None or disk.competition is None:
-            raise _Skip("needs a disk study with competition runs")
-        c = disk.competition
-        regions = region_fitness_series(c).compute()
-        radial = {}
-        e_values = np.concatenate([c["E_H"].values, c["E_L"].values])
-        non_neutral = c["E_H"].values != c["E_L"].values
-        counts = {
-            float(e): int(np.sum(((c["E_H"].values == e) | (c["E_L"].values == e)) & non_neutral))
-            for e in np.unique(e_values)
-        }
-        for e in sorted(counts, key=lambda e: (-counts[e], -e))[:2]:
-            if counts[e]:
-                radial[e] = radial_fitness_against_all(c, e).compute()
-        final = regions.isel(time=-1, drop=True)
-        _csv(final.to_dataframe(), out / "regions-final-disk.csv", report)
-        return paper.confinement_figure(out / "fig4-confinement-fitness.png", regions, radial)
-
-    write("fig4-confinement-fitness.png", fig4)
-
-    def fig5() -> Path:
-        if disk is None or disk.homeostasis is None:
-            raise _Skip("needs a disk study with homeostasis runs")
-        h = disk.homeostasis
-        profiles = {
-            float(h["E"].values[p]): radial_profiles(h.isel(point=p)).compute()
-            for p in range(h.sizes["point"])
-        }
-        table = xr.concat(list(profiles.values()), "E", coords="minimal", compat="override")
-        table = table.assign_coords(E=list(profiles))
-        _csv(
-            table.drop_vars("point", errors="ignore").to_dataframe(),
-            out / "radial-disk.csv",
-            report,
-        )
-        found = _snapshot_run(disk)
-        snap = None
-        if found is not None:
-            run, cfg = found
-            state = read_frame(run / "trajectory.gsd", -1)
-            snap = (state, cfg, f"{run.parent.name}, t = {state.time:g}")
-        else:
-            report.skipped.append(("fig5 panel (a) snapshot", "no disk run has a trajectory"))
-        return paper.disk_structure_figure(out / "fig5-disk-structure.png", snap, profiles)
-
-    write("fig5-disk-structure.png", fig5)
-
-    def fig6() -> Path:
-        results = {}
-        for s in ordered:
-            if s.competition is None or s.geometry not in homeo:
-                report.skipped.append(
-                    (f"PID {s.geometry}", "needs competition and homeostasis runs")
-                )
-                continue
-            regions = [None] if s.geometry != "disk" else [None, "wall", "bulk"]
-            for region in regions:
-                label = paper.GEOMETRY_LABELS[s.geometry] + ("" if region is None else f" {region}")
-                say(f"PID {label}")
-                try:
-                    samples = pid_samples(
-                        s.competition, homeo[s.geometry], region=region, definition=pid_definition
-                    )
-                except ValueError as e:
-                    report.skipped.append((f"PID {label}", str(e)))
-                    continue
-                if samples.attrs["n"] < MIN_PID_SAMPLES or not np.all(
-                    np.isfinite(samples["d_rho"])
-                ):
-                    report.skipped.append(
-                        (
-                            f"PID {label}",
-                            f"{samples.attrs['n']} non-neutral pairs with homeostasis values; "
-                            f"needs {MIN_PID_SAMPLES}",
-                        )
-                    )
-                    continue
-                if samples.attrs["dropped"]:
-                    report.notes.append(
-                        f"PID {label}: {samples.attrs['dropped']} pairs left out (no finished run)"
-                    )
-                try:
-                    result = pid_over_time(
-                        samples.compute(), times=pid_times, n_perm=pid_permutations
-                    )
-                except ValueError as e:
-                    report.skipped.append((f"PID {label}", str(e)))
-                    continue
-                results[label] = result
-                keys = ("n", "definition", "bins", "mode", "n_perm", "dropped")
-                report.pid[label] = {k: result.attrs.get(k) for k in keys}
-                _csv(_pid_table(result), out / f"pid-{label.replace(' ', '-')}.csv", report)
-        if not results:
-            raise _Skip("no sample set with enough non-neutral pairs")
-        return paper.pid_figure(out / "fig6-pid.png", results)
-
-    write("fig6-pid.png", fig6)
-
-    def coarse() -> Path:
-        if not coarsening:
-            raise _Skip(
-                "needs competition runs with contact counts (observables of turnover >= 0.2)"
-            )
-        return paper.coarsening_figure(out / "coarsening.png", coarsening)
-
-    write("coarsening.png", coarse)
-
-    def film() -> Path:
-        for s in sorted(ordered, key=lambda s: _SNAPSHOT_ORDER.index(s.geometry)):
-            found = _snapshot_run(s)
-            if found is not None:
-                run, cfg = found
-                return movie(
-                    run / "trajectory.gsd",
-                    cfg,
-                    out / f"movie-{s.geometry}",
-                    max_frames=movie_frames,
-                )
-        raise _Skip("no run has a trajectory ([observe] snapshot_every = 0)")
-
-    write("movie", film)
+def _write_record(figures: _Figures) -> None:
+    """figures.json: what was written and skipped, the studies and the code version."""
     record = {
         "created": now(),
         "turnover_version": __version__,
         "git_commit": git_commit(),
-        "studies": {s.geometry: str(s.path) for s in ordered},
-        **report.as_dict(),
+        "studies": {s.geometry: str(s.path) for s in figures.studies},
+        **figures.report.as_dict(),
     }
-    atomic_write(out / RECORD_FILE, json.dumps(record, indent=2).encode())
-    return report
+    atomic_write(figures.out / RECORD_FILE, json.dumps(record, indent=2).encode())
+
+
+def _first_snapshot(studies: Sequence[_Study]) -> tuple[_Study, Path, Config] | None:
+    """The study, run and config of the first run with a trajectory, in `_SNAPSHOT_ORDER`."""
+    for study in sorted(studies, key=lambda s: _SNAPSHOT_ORDER.index(s.geometry)):
+        found = _snapshot_run(study)
+        if found is not None:
+            return (study, *found)
+    return None
+
+
+def _last_frame(run: Path, config: Config, where: str) -> tuple[State, Config, str]:
+    """The last trajectory frame of `run` as a snapshot panel: state, config and title."""
+    state = read_frame(run / TRAJECTORY_FILE, -1)
+    return state, config, f"{where}{run.parent.name}, t = {state.time:g}"
+
+
+def _model_functions(figures: _Figures) -> Path:
+    """Fig. 1c,d with the model parameters of the first study."""
+    config = figures.studies[0].config if figures.studies else None
+    return paper.model_functions_figure(figures.out / "fig1-model-functions.png", config)
+
+
+def _snapshot_fitness(figures: _Figures) -> Path:
+    """Fig. 2: a snapshot and the fitness over time of each geometry."""
+    if not figures.series:
+        raise _Skip("no competition runs")
+    found = _first_snapshot(figures.studies)
+    snap = None
+    if found is not None:
+        study, run, config = found
+        snap = _last_frame(run, config, f"{paper.GEOMETRY_LABELS[study.geometry]}, ")
+    else:
+        figures.report.skipped.append(
+            ("fig2 panel (a) snapshot", "no run has a trajectory ([observe] snapshot_every = 0)")
+        )
+    return paper.snapshot_fitness_figure(
+        figures.out / "fig2-snapshot-fitness.png", snap, figures.series
+    )
+
+
+def _homeostasis_competition(figures: _Figures) -> Path:
+    """Fig. 3: competition matrices, homeostatic density and pressure, fitness against them."""
+    if not figures.homeostasis and not figures.pairs:
+        raise _Skip("no finished runs")
+    return paper.homeostasis_competition_figure(
+        figures.out / "fig3-homeostasis-competition.png", figures.homeostasis, figures.pairs
+    )
+
+
+def _alive_fraction(figures: _Figures) -> Path:
+    """The alive fraction against Little's law."""
+    if not figures.homeostasis:
+        raise _Skip("no homeostasis runs")
+    return paper.alive_fraction_figure(figures.out / "alive-fraction.png", figures.homeostasis)
+
+
+def _confinement(figures: _Figures) -> Path:
+    """Fig. 4: wall against bulk fitness and the radial fitness of the most paired clones."""
+    disk = figures.study("disk")
+    if disk is None or disk.competition is None:
+        raise _Skip("needs a disk study with competition runs")
+    competition = disk.competition
+    regions = region_fitness_series(competition).compute()
+    radial = {
+        e: radial_fitness_against_all(competition, e).compute()
+        for e in most_paired_factors(competition)
+    }
+    figures.csv(regions.isel(time=-1, drop=True).to_dataframe(), "regions-final-disk.csv")
+    return paper.confinement_figure(figures.out / "fig4-confinement-fitness.png", regions, radial)
+
+
+def _disk_structure(figures: _Figures) -> Path:
+    """Fig. 5: a disk snapshot and the radial profiles of each E."""
+    disk = figures.study("disk")
+    if disk is None or disk.homeostasis is None:
+        raise _Skip("needs a disk study with homeostasis runs")
+    profiles = radial_profiles_by_factor(disk.homeostasis)
+    figures.csv(radial_table(profiles).to_dataframe(), "radial-disk.csv")
+    found = _snapshot_run(disk)
+    snap = None
+    if found is not None:
+        snap = _last_frame(*found, "")
+    else:
+        figures.report.skipped.append(("fig5 panel (a) snapshot", "no disk run has a trajectory"))
+    return paper.disk_structure_figure(figures.out / "fig5-disk-structure.png", snap, profiles)
+
+
+def _has_pid_runs(study: _Study) -> bool:
+    return study.competition is not None and study.homeostasis is not None
+
+
+def _pid_regions(study: _Study) -> list[str | None]:
+    """The PID sample sets of a study: the whole domain, and in the disk wall and bulk."""
+    return [None] if study.geometry != "disk" else [None, "wall", "bulk"]
+
+
+def _pid(figures: _Figures) -> Path:
+    """Fig. 6: the PID over time of each sample set, with its table (CSV)."""
+    results = {}
+    for study in figures.studies:
+        if study.competition is None or study.geometry not in figures.homeostasis:
+            figures.report.skipped.append(
+                (f"PID {study.geometry}", "needs competition and homeostasis runs")
+            )
+            continue
+        for region in _pid_regions(study):
+            label = paper.GEOMETRY_LABELS[study.geometry] + ("" if region is None else f" {region}")
+            figures.say(f"PID {label}")
+            result = _pid_of(figures, study, region, label)
+            if result is None:
+                continue
+            results[label] = result
+            keys = ("n", "definition", "bins", "mode", "n_perm", "dropped")
+            figures.report.pid[label] = {k: result.attrs.get(k) for k in keys}
+            figures.csv(pid_table(result), f"pid-{label.replace(' ', '-')}.csv")
+    if not results:
+        raise _Skip("no sample set with enough non-neutral pairs")
+    return paper.pid_figure(figures.out / "fig6-pid.png", results)
+
+
+def _pid_of(figures: _Figures, study: _Study, region: str | None, label: str) -> xr.Dataset | None:
+    """The PID over time of one sample set, or None (skipped, with the reason)."""
+    report = figures.report
+    assert study.competition is not None
+    try:
+        samples = pid_samples(
+            study.competition,
+            figures.homeostasis[study.geometry],
+            region=region,
+            definition=figures.pid_definition,
+        )
+    except ValueError as e:
+        report.skipped.append((f"PID {label}", str(e)))
+        return None
+    if samples.attrs["n"] < MIN_PID_SAMPLES or not np.all(np.isfinite(samples["d_rho"])):
+        report.skipped.append(
+            (
+                f"PID {label}",
+                f"{samples.attrs['n']} non-neutral pairs with homeostasis values; "
+                f"needs {MIN_PID_SAMPLES}",
+            )
+        )
+        return None
+    if samples.attrs["dropped"]:
+        report.notes.append(
+            f"PID {label}: {samples.attrs['dropped']} pairs left out (no finished run)"
+        )
+    try:
+        return pid_over_time(
+            samples.compute(), times=figures.pid_times, n_perm=figures.pid_permutations
+        )
+    except ValueError as e:
+        report.skipped.append((f"PID {label}", str(e)))
+        return None
+
+
+def _coarsening(figures: _Figures) -> Path:
+    """Interface length per cell and contact mixing over time."""
+    if not figures.coarsening:
+        raise _Skip("needs competition runs with contact counts (observables of turnover >= 0.2)")
+    return paper.coarsening_figure(figures.out / "coarsening.png", figures.coarsening)
+
+
+def _movie(figures: _Figures) -> Path:
+    """A movie of the first run with a trajectory."""
+    found = _first_snapshot(figures.studies)
+    if found is None:
+        raise _Skip("no run has a trajectory ([observe] snapshot_every = 0)")
+    study, run, config = found
+    return movie(
+        run / TRAJECTORY_FILE,
+        config,
+        figures.out / f"movie-{study.geometry}",
+        max_frames=figures.movie_frames,
+    )
+
+
+class _Skip(Exception):
+    """A figure the studies do not support; the message says why."""
+
+
+#: The figure steps of `make_figures`, in order (one progress step each): name -> function.
+_FIGURES: dict[str, Callable[[_Figures], Path | None]] = {
+    "fig1-model-functions.png": _model_functions,
+    "fig2-snapshot-fitness.png": _snapshot_fitness,
+    "fig3-homeostasis-competition.png": _homeostasis_competition,
+    "alive-fraction.png": _alive_fraction,
+    "fig4-confinement-fitness.png": _confinement,
+    "fig5-disk-structure.png": _disk_structure,
+    "fig6-pid.png": _pid,
+    "coarsening.png": _coarsening,
+    "movie": _movie,
+}
 
 
 def _remove_earlier_figures(out: Path) -> None:
@@ -496,34 +578,6 @@ def _remove_earlier_figures(out: Path) -> None:
     for path in listed:
         (out / path.name).unlink(missing_ok=True)
     record_path.unlink()
-
-
-#: The figure steps of `make_figures`, in order (one progress step each).
-_FIGURE_STEPS = (
-    "fig1-model-functions.png",
-    "fig2-snapshot-fitness.png",
-    "fig3-homeostasis-competition.png",
-    "alive-fraction.png",
-    "fig4-confinement-fitness.png",
-    "fig5-disk-structure.png",
-    "fig6-pid.png",
-    "coarsening.png",
-    "movie",
-)
-
-
-class _Skip(Exception):
-    """A figure the studies do not support; the message says why."""
-
-
-def _pid_table(result: xr.Dataset) -> pd.DataFrame:
-    """The atoms over time with their null band: columns `atom`, `atom_null_lo`,
-    `atom_null_hi`, `atom_null_mean` (bits), one row per time."""
-    parts = [result["value"].to_pandas()]
-    for name in ("null_lo", "null_hi", "null_mean"):
-        part = result[name].to_pandas()
-        parts.append(part.rename(columns=lambda atom, name=name: f"{atom}_{name}"))
-    return pd.concat(parts, axis=1)
 
 
 def _csv(table: Any, path: Path, report: FigureReport) -> None:

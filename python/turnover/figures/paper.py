@@ -19,7 +19,8 @@ from matplotlib.figure import Figure
 
 from turnover._core import growth_regulation
 from turnover.analysis.competition import competition_matrix, quadrant_counts
-from turnover.analysis.theory import degradation_scale
+from turnover.analysis.homeostasis import stored_config
+from turnover.analysis.theory import active_fraction, degradation_scale, model_parameters
 from turnover.config import Config
 from turnover.plot import draw_cells, save_figure
 from turnover.plot_analysis import (
@@ -55,6 +56,16 @@ _ATOM_LABELS = {
 }
 
 
+#: The model parameters of the theory of the alive fraction (k_death, T_deg, s).
+_THEORY_PARAMETERS = ("death_rate", "degradation_time", "effective_removal_threshold")
+
+
+def _table_config(table: xr.Dataset) -> Config | None:
+    """The config stored with an analysis table (`homeostasis_table`), or None (the engine's
+    defaults) for a table without one."""
+    return stored_config(table) if table.attrs.get("config") else None
+
+
 def _pair_label(e_h: float, e_l: float) -> str:
     return f"$E_H$ = {e_h:g}, $E_L$ = {e_l:g}"
 
@@ -82,9 +93,8 @@ def model_functions_figure(
     r"""Fig. 1c,d: the growth regulation G(F_int) and the degradation profile S(E, g).
 
     Both are the engine's functions; the parameters come from `config` (default: the
-    defaults)."""
-    cfg = config if config is not None else Config()
-    m = cfg.model
+    engine's defaults)."""
+    m = model_parameters(config)
     fig = Figure(figsize=(9.0, 3.6))
     ax_g, ax_s = fig.subplots(1, 2)
     force = np.linspace(0.0, 3.0 * float(m["stall_force"]), 300)
@@ -189,6 +199,7 @@ def homeostasis_competition_figure(
                 h["rho_h_err"].values,
                 rho_t,
                 ylabel=rf"$\rho_h$ ({density})",
+                config=_table_config(h),
             )
             ax.set_title(rf"(c) {name}: theory with one $\tilde\rho_t$ = {rho_t:.3g}", fontsize=9)
             ax = axes[2, j]
@@ -491,11 +502,20 @@ def alive_fraction_figure(
             label=GEOMETRY_LABELS.get(geometry, geometry),
         )
     e = np.linspace(min(PAPER_E), max(PAPER_E), 200)
-    from turnover.analysis.theory import active_fraction
-
-    ax.plot(
-        e, active_fraction(e), color="#D55E00", label=r"$1/(1+k_\mathrm{death}/k_\mathrm{deg}(E))$"
-    )
+    label = r"$1/(1+k_\mathrm{death}/k_\mathrm{deg}(E))$"
+    # one curve per set of model parameters (one for studies of the same model)
+    curves: dict[tuple[float | None, ...], list[str]] = {}
+    for geometry, h in homeostasis.items():
+        m = model_parameters(_table_config(h))
+        key = tuple(float(m[k]) for k in _THEORY_PARAMETERS)
+        curves.setdefault(key, []).append(GEOMETRY_LABELS.get(geometry, geometry))
+    for (k_death, t_deg, threshold), names in (curves or {(None, None, None): []}).items():
+        ax.plot(
+            e,
+            active_fraction(e, k_death, t_deg, threshold),
+            color="#D55E00",
+            label=label if len(curves) < 2 else f"{label}, {', '.join(names)}",
+        )
     ax.set_xlabel("degradation factor $E$")
     ax.set_ylabel(r"alive fraction $N_\mathrm{alive}/N_\mathrm{interacting}$")
     ax.legend(fontsize=8)
