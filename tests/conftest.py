@@ -89,3 +89,44 @@ every = 1.0
 snapshot_every = 2.0
 checkpoint_every = 4.0
 """
+
+
+#: The tests' study (CLI, figures, dry run): five E with homeostasis, four pairs, one
+#: realisation each; t = -10 to 20 at the quick scale. `tiny_study` fills in the geometry.
+TINY_STUDY = """\
+[study]
+name = "tiny-{kind}"
+seed = 3
+degradation_factors = [-20, 0, 2, 5, 20]
+pairs = [[20, 0], [2, -20], [20, 5], [0, 0]]
+realisations = 1
+homeostasis = true
+
+[scale.quick]
+run.final_time = 20.0
+
+[geometry]
+{geometry}
+
+[run]
+equilibration_time = 10.0
+final_time = 100.0
+
+[observe]
+every = 1.0
+snapshot_every = 5.0
+annulus_count = 3
+"""
+
+
+def tiny_study(directory, kind: str):
+    """TINY_STUDY in the geometry `kind` (a 6 x 6 box, a disk of radius 4 or a ring of length
+    30), written to directory/KIND.toml; returns its path."""
+    geometry = {
+        "periodic-1d": 'kind = "periodic-1d"\nlength = 30.0',
+        "periodic-2d": 'kind = "periodic-2d"\nsize = [6.0, 6.0]',
+        "disk": 'kind = "disk"\nradius = 4.0',
+    }[kind]
+    path = directory / f"{kind}.toml"
+    path.write_text(TINY_STUDY.format(kind=kind, geometry=geometry))
+    return path

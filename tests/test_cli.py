@@ -18,47 +18,11 @@ import pytest
 from click.testing import CliRunner
 
 import turnover
-from conftest import TINY_TOML, assert_datasets_equal
+from conftest import TINY_STUDY, TINY_TOML, assert_datasets_equal, tiny_study
 from turnover.cli import main
 from turnover.io.observables import read_observables
 
 PNG = b"\x89PNG\r\n\x1a\n"
-
-
-TINY_STUDY = """\
-[study]
-name = "tiny-{kind}"
-seed = 3
-degradation_factors = [-20, 0, 2, 5, 20]
-pairs = [[20, 0], [2, -20], [20, 5], [0, 0]]
-realisations = 1
-homeostasis = true
-
-[scale.quick]
-run.final_time = 20.0
-
-[geometry]
-{geometry}
-
-[run]
-equilibration_time = 10.0
-final_time = 100.0
-
-[observe]
-every = 1.0
-snapshot_every = 5.0
-annulus_count = 3
-"""
-
-
-def tiny_study(directory, kind: str):
-    geometry = {
-        "periodic-2d": 'kind = "periodic-2d"\nsize = [6.0, 6.0]',
-        "disk": 'kind = "disk"\nradius = 4.0',
-    }[kind]
-    path = directory / f"{kind}.toml"
-    path.write_text(TINY_STUDY.format(kind=kind, geometry=geometry))
-    return path
 
 
 @pytest.fixture(scope="module")
@@ -78,6 +42,23 @@ def test_version():
     result = CliRunner().invoke(main, ["--version"])
     assert result.exit_code == 0
     assert turnover.__version__ in result.output
+
+
+def test_the_options_that_commands_share_are_the_same_option():
+    """--scale takes the study module's scales; --scheduler, --workers, --out and --overwrite
+    mean the same in each command that has them."""
+    from turnover.study import SCALES
+
+    params = {name: {p.name: p for p in command.params} for name, command in main.commands.items()}
+    for name in ("sweep", "demo"):
+        assert tuple(params[name]["scale"].type.choices) == SCALES
+        for option in ("scheduler", "workers"):
+            assert params[name][option].help == params["sweep"][option].help
+    assert params["demo"]["scale"].default == "quick"
+    assert params["sweep"]["scale"].default is None
+    assert not params["sweep"]["out"].required
+    assert all(params[name]["out"].required for name in ("run", "demo", "figures"))
+    assert all(params[name]["overwrite"].is_flag for name in ("run", "demo", "figures"))
 
 
 def test_python_dash_m_turnover():

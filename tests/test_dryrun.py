@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 from click.testing import CliRunner
 
-from test_cli import tiny_study
+from conftest import tiny_study
 from turnover import dryrun
 from turnover.cli import main
 from turnover.dryrun import Calibration, calibrate, estimate, report

@@ -31,6 +31,88 @@ from tqdm import tqdm
 
 from turnover import __version__
 from turnover._core import CheckpointError, ConfigError, SimulationError
+from turnover.study import SCALES
+
+# --- options that several commands share, declared once ---------------------------------
+
+
+def _out_option(help: str, *, required: bool = True) -> Any:
+    """--out DIR: the directory a command writes (`help` says what goes into it)."""
+    return click.option(
+        "--out",
+        "out",
+        required=required,
+        default=None,
+        type=click.Path(file_okay=False, path_type=Path),
+        help=help,
+    )
+
+
+def _cluster_options(command: Any) -> Any:
+    """--scheduler and --workers: where the runs of `sweep` and `demo` go."""
+    command = click.option(
+        "--workers",
+        type=click.IntRange(min=1),
+        default=None,
+        help="Worker processes of the local cluster, one thread each (default: the cores).",
+    )(command)
+    return click.option(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="A running Dask scheduler (tcp://host:port); 'synchronous' runs one run at a time "
+        "in this process. Default: a local cluster.",
+    )(command)
+
+
+def _scale_option(default: str | None, help: str) -> Any:
+    """--scale: a study's scale, one of `turnover.study.SCALES`."""
+    return click.option(
+        "--scale",
+        type=click.Choice(SCALES),
+        default=default,
+        show_default=default is not None,
+        help=help,
+    )
+
+
+def _overwrite_option(help: str) -> Any:
+    """--overwrite: replace what an earlier call wrote into the directory."""
+    return click.option("--overwrite", is_flag=True, help=help)
+
+
+def _set_option(help: str) -> Any:
+    """--set KEY=VALUE (repeatable): override one value of the config or study file."""
+    return click.option("--set", "overrides", metavar="KEY=VALUE", multiple=True, help=help)
+
+
+_QUIET_OPTION = click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
+
+#: The PID options of `figures`: name, type, default (as in `make_figures`) and help.
+_PID_OPTIONS = (
+    ("--pid-permutations", click.IntRange(min=1), 200, "Permutations of each PID null band."),
+    (
+        "--pid-times",
+        click.IntRange(min=1),
+        40,
+        "Times at which the PID is computed (evenly spread over t >= 0).",
+    ),
+    (
+        "--pid-samples",
+        click.Choice(["pair-mean", "realisation"]),
+        "pair-mean",
+        "One PID sample per non-neutral pair (its ensemble-mean fitness) or per realisation.",
+    ),
+)
+
+
+def _pid_options(command: Any) -> Any:
+    """The options of `_PID_OPTIONS`, in that order."""
+    for name, kind, default, help in reversed(_PID_OPTIONS):
+        command = click.option(name, type=kind, default=default, show_default=True, help=help)(
+            command
+        )
+    return command
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -54,16 +136,10 @@ def main() -> None:
 
 @main.command("run", short_help="Run one realisation into a run directory.")
 @click.argument("config_path", metavar="CONFIG.toml", type=click.Path(path_type=Path))
-@click.option(
-    "--out",
-    "out",
-    required=True,
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Run directory: config.toml, observables.nc, trajectory.gsd, checkpoint.ckpt.",
-)
+@_out_option("Run directory: config.toml, observables.nc, trajectory.gsd, checkpoint.ckpt.")
 @click.option("--seed", type=click.IntRange(min=0), default=None, help="Override run.seed.")
 @click.option("--resume", is_flag=True, help="Continue the run in DIR from its checkpoint.")
-@click.option("--overwrite", is_flag=True, help="Replace the run in an existing DIR.")
+@_overwrite_option("Replace the run in an existing DIR.")
 @click.option(
     "--final-time",
     "final_time",
@@ -71,13 +147,9 @@ def main() -> None:
     default=None,
     help="Override run.final_time; with --resume, extend a finished run to this time.",
 )
-@click.option(
-    "--set",
-    "overrides",
-    metavar="KEY=VALUE",
-    multiple=True,
-    help="Override a config value, e.g. --set model.growth_rate=0.2 (repeatable; VALUE as in "
-    "TOML); validated like the file and written into DIR/config.toml.",
+@_set_option(
+    "Override a config value, e.g. --set model.growth_rate=0.2 (repeatable; VALUE as in "
+    "TOML); validated like the file and written into DIR/config.toml."
 )
 @click.option(
     "--from",
@@ -87,7 +159,7 @@ def main() -> None:
     help="Start from a saved state instead of the random fill: a run directory's last "
     "checkpoint, or a trajectory frame (PATH.gsd:FRAME; the last frame without :FRAME).",
 )
-@click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
+@_QUIET_OPTION
 def run_command(
     config_path: Path,
     out: Path,
@@ -235,43 +307,19 @@ def _show(paths: list[Path]) -> None:
 
 @main.command("sweep", short_help="Run every realisation of a study on Dask.")
 @click.argument("study_path", metavar="STUDY.toml", type=click.Path(path_type=Path))
-@click.option(
-    "--out",
-    "out",
-    default=None,
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Study directory: study.toml, index.json, runs/<point>/<realisation>/ "
+@_out_option(
+    "Study directory: study.toml, index.json, runs/<point>/<realisation>/ "
     "(not needed with --dry-run).",
+    required=False,
 )
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="ADDRESS",
-    help="A running Dask scheduler (tcp://host:port); 'synchronous' runs one run at a time "
-    "in this process. Default: a local cluster.",
-)
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Worker processes of the local cluster, one thread each (default: the cores).",
-)
-@click.option(
-    "--scale",
-    type=click.Choice(["quick", "paper"]),
-    default=None,
-    help="Override study.scale: the study's [scale.quick] or [scale.paper] values.",
-)
+@_cluster_options
+@_scale_option(None, "Override study.scale: the study's [scale.quick] or [scale.paper] values.")
 @click.option(
     "--resume", is_flag=True, help="Continue the study in DIR: finished runs are skipped."
 )
-@click.option(
-    "--set",
-    "overrides",
-    metavar="KEY=VALUE",
-    multiple=True,
-    help="Override a value of the study file after its scale, e.g. --set model.growth_rate=0.2 "
-    "or --set study.realisations=4 (repeatable); recorded in every run's config.toml.",
+@_set_option(
+    "Override a value of the study file after its scale, e.g. --set model.growth_rate=0.2 "
+    "or --set study.realisations=4 (repeatable); recorded in every run's config.toml."
 )
 @click.option(
     "--dry-run",
@@ -280,7 +328,7 @@ def _show(paths: list[Path]) -> None:
     help="Validate the study, list its state points and runs and estimate the core-hours "
     "from a short timed run of a small system; run and write nothing.",
 )
-@click.option("--quiet", "-q", is_flag=True, help="No progress bar and no summary.")
+@_QUIET_OPTION
 def sweep_command(
     study_path: Path,
     out: Path | None,
@@ -469,13 +517,7 @@ def packaged_study(name: str) -> Path:
 
 
 @main.command(short_help="The demo: quick studies in 1D, 2D and the disk, and every figure.")
-@click.option(
-    "--out",
-    "out",
-    required=True,
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Directory: one study directory per geometry, and figures/.",
-)
+@_out_option("Directory: one study directory per geometry, and figures/.")
 @click.option(
     "--study",
     "studies",
@@ -483,26 +525,11 @@ def packaged_study(name: str) -> Path:
     type=click.Path(dir_okay=False, path_type=Path),
     help="Run this study file instead of the packaged ones (repeatable).",
 )
-@click.option(
-    "--scale",
-    type=click.Choice(["quick", "paper"]),
-    default="quick",
-    show_default=True,
-    help="The studies' [scale.quick] values, or the paper's (days to months of compute).",
+@_scale_option(
+    "quick", "The studies' [scale.quick] values, or the paper's (days to months of compute)."
 )
-@click.option(
-    "--scheduler",
-    default=None,
-    metavar="ADDRESS",
-    help="As for turnover sweep: a Dask scheduler, or 'synchronous'. Default: a local cluster.",
-)
-@click.option(
-    "--workers",
-    type=click.IntRange(min=1),
-    default=None,
-    help="Worker processes of the local cluster (default: the cores).",
-)
-@click.option("--overwrite", is_flag=True, help="Delete the demo's study directories first.")
+@_cluster_options
+@_overwrite_option("Delete the demo's study directories first.")
 def demo(
     out: Path,
     studies: tuple[Path, ...],
@@ -564,34 +591,8 @@ def demo(
 @click.argument(
     "studies", metavar="STUDY_DIR...", nargs=-1, required=True, type=click.Path(path_type=Path)
 )
-@click.option(
-    "--out",
-    "out",
-    required=True,
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Directory for the figures (PNG and PDF), tables (CSV), movie and figures.json.",
-)
-@click.option(
-    "--pid-permutations",
-    type=click.IntRange(min=1),
-    default=200,
-    show_default=True,
-    help="Permutations of each PID null band.",
-)
-@click.option(
-    "--pid-times",
-    type=click.IntRange(min=1),
-    default=40,
-    show_default=True,
-    help="Times at which the PID is computed (evenly spread over t >= 0).",
-)
-@click.option(
-    "--pid-samples",
-    type=click.Choice(["pair-mean", "realisation"]),
-    default="pair-mean",
-    show_default=True,
-    help="One PID sample per non-neutral pair (its ensemble-mean fitness) or per realisation.",
-)
+@_out_option("Directory for the figures (PNG and PDF), tables (CSV), movie and figures.json.")
+@_pid_options
 @click.option(
     "--select",
     "select",
@@ -600,10 +601,8 @@ def demo(
     help="For a study with sweep axes: the value of a swept parameter to show, e.g. "
     "--select dt=0.002 (repeatable, one per axis).",
 )
-@click.option(
-    "--overwrite",
-    is_flag=True,
-    help="Replace the figures in a non-empty DIR (the files its figures.json lists are removed).",
+@_overwrite_option(
+    "Replace the figures in a non-empty DIR (the files its figures.json lists are removed)."
 )
 def figures(
     studies: tuple[Path, ...],
