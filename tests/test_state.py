@@ -115,6 +115,7 @@ def test_cells_holds_the_arrays_from_state_needs():
         "growth_progress",
         "death_time",
         "alive",
+        "polarity",
     }
 
 

@@ -120,6 +120,21 @@ class Config:
         (disk only) and ``wrap(positions)``."""
         return _core.Domain(self._data)
 
+    def clone_parameters(self) -> list[dict[str, float]]:
+        """The resolved cell parameters of each clone, in the order of ``clones``: the
+        clone's own value where its table gives one, ``[model]``'s otherwise
+        (docs/model.md, Cell types). Keys: growth_rate, growth_steepness, stall_force,
+        growth_rate_noise, death_rate, degradation_time, mobility_scale, self_propulsion,
+        rotational_diffusion."""
+        return _core.clone_parameters(self._data)
+
+    def clone_index(self, name: str) -> int:
+        """The index of the clone called `name`; ConfigError naming the clones if none is."""
+        names = [c["name"] for c in self._data["clones"]]
+        if name not in names:
+            raise ConfigError(f"clone {name!r} does not exist; the clones are {', '.join(names)}")
+        return names.index(name)
+
     def __getattr__(self, name: str) -> Any:
         # Only called for names that are not slots or methods: the config's top-level entries.
         if name.startswith("__") or name == "_data":

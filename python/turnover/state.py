@@ -31,7 +31,7 @@ class State:
 
     Arrays have one row per cell, n = len(state); `nodes` is [cell, P/N, xy].
     Optional when built by hand: `id` (default 0..n-1), `parent` (-1: none), `death_time`
-    (NaN: alive), `alive` (True), and `nodes`, derived from the centre, angle and separation as
+    (NaN: alive), `alive` (True), `polarity` (NaN: drawn at random), and `nodes`, derived from the centre, angle and separation as
     x_P = c + (b/2) e, x_N = c - (b/2) e with e = (cos phi, sin phi) (model reference, Cell
     state).
     `Simulation.from_state` uses centre, angle and separation; `nodes` is for reading.
@@ -57,6 +57,9 @@ class State:
     """t_death (n,), NaN while alive."""
     alive: BoolArray | None = None
     """Alive (True) or dead (n, bool)."""
+    polarity: FloatArray | None = None
+    """theta, direction of self-propulsion w.r.t. the x axis (n,), radians in [-pi, pi)
+    (docs/model.md, Motility); NaN (the default when built by hand) = a random polarity."""
     nodes: FloatArray | None = None
     """x_P, x_N: node positions (n, 2, 2) as [cell, P/N, xy]."""
 
@@ -88,6 +91,12 @@ class State:
         )
         self.alive = _checked(
             "alive", np.ones(n, bool) if self.alive is None else self.alive, np.bool_, (n,)
+        )
+        self.polarity = _checked(
+            "polarity",
+            np.full(n, np.nan) if self.polarity is None else self.polarity,
+            np.float64,
+            (n,),
         )
         if self.nodes is None:
             self.nodes = node_positions(self.center, self.angle, self.separation)

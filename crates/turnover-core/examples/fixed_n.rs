@@ -65,6 +65,7 @@ fn read_lammps(path: &str) -> ([f64; 2], Vec<Cell>) {
                 alive: true,
                 death_time: f64::NAN,
                 scheduled_death: f64::INFINITY,
+                polarity: 0.0,
             }
         })
         .collect();
@@ -74,7 +75,7 @@ fn read_lammps(path: &str) -> ([f64; 2], Vec<Cell>) {
 fn config(size: [f64; 2], threads: usize) -> Config {
     let mut cfg = Config {
         geometry: Geometry::Periodic2d { size },
-        clones: vec![CloneSpec { name: "A".into(), degradation_factor: 0.0 }],
+        clones: vec![CloneSpec::new("A", 0.0)],
         threads,
         dt: 1e-3, // LAMMPS' timestep in ../shared/bench/lammps
         ..Config::default()
@@ -258,8 +259,13 @@ fn phases(size: [f64; 2], cells: &[Cell]) {
         );
         let mut disp = vec![0.0; n];
         let (mut center, mut angle, mut sep) = (c.center.clone(), c.angle.clone(), c.separation.clone());
+        let mobility = [Mobility::new(m)];
         let inp = StepInput {
-            mobility: Mobility::new(m),
+            mobility: &mobility,
+            self_propulsion: &[0.0],
+            clone: &c.clone,
+            alive: &c.alive,
+            polarity: &c.polarity,
             domain: &domain,
             dt: cfg.dt,
             axis: &axis,

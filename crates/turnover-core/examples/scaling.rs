@@ -9,11 +9,7 @@ use turnover_core::{checkpoint, Simulation};
 fn main() {
     let cache = std::env::temp_dir().join("turnover-scaling-50x50.ckpt");
     let bytes = std::fs::read(&cache).unwrap_or_else(|_| {
-        let mut cfg = Config {
-            clones: vec![CloneSpec { name: "A".into(), degradation_factor: 0.0 }],
-            dt: 1e-3,
-            ..Config::default()
-        };
+        let mut cfg = Config { clones: vec![CloneSpec::new("A", 0.0)], dt: 1e-3, ..Config::default() };
         cfg.run.equilibration_time = 0.0;
         cfg.init.density = 0.3;
         let mut grown = Simulation::new(cfg, 1).unwrap();

@@ -7,13 +7,15 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::CheckpointError;
+use crate::lifecycle::random_polarity;
 use crate::params::Config;
 use crate::simulation::Simulation;
 use crate::state::Cells;
 
 const MAGIC: &[u8; 8] = b"TURNOVER";
-/// Bump on any change of the payload layout or of the meaning of a stored field.
-pub const SCHEMA_VERSION: u32 = 1;
+/// Bump on any change of the payload layout or of the meaning of a stored field. Version 2 added
+/// the polarity of each cell; version 1 is still read (see `decode`).
+pub const SCHEMA_VERSION: u32 = 2;
 
 #[derive(Serialize, Deserialize)]
 struct Payload {
@@ -24,6 +26,63 @@ struct Payload {
     step: u64,
     next_id: u64,
     cells: Cells,
+}
+
+/// The payload of schema version 1: cells without a polarity.
+#[derive(Deserialize)]
+struct PayloadV1 {
+    config: String,
+    seed: u64,
+    origin: f64,
+    step: u64,
+    next_id: u64,
+    cells: CellsV1,
+}
+
+#[derive(Deserialize)]
+struct CellsV1 {
+    id: Vec<u64>,
+    parent: Vec<i64>,
+    clone: Vec<u32>,
+    center: Vec<[f64; 2]>,
+    angle: Vec<f64>,
+    separation: Vec<f64>,
+    growth_progress: Vec<f64>,
+    growth_rate: Vec<f64>,
+    alive: Vec<bool>,
+    death_time: Vec<f64>,
+    scheduled_death: Vec<f64>,
+}
+
+impl PayloadV1 {
+    /// A version-1 run had no motility (f_a = 0 before version 2), so its cells' polarity never
+    /// mattered; each gets the polarity the fill would have drawn for its id.
+    fn upgrade(self) -> Payload {
+        let c = self.cells;
+        let polarity = c.id.iter().map(|&id| random_polarity(self.seed, id)).collect();
+        let cells = Cells {
+            id: c.id,
+            parent: c.parent,
+            clone: c.clone,
+            center: c.center,
+            angle: c.angle,
+            separation: c.separation,
+            growth_progress: c.growth_progress,
+            growth_rate: c.growth_rate,
+            alive: c.alive,
+            death_time: c.death_time,
+            scheduled_death: c.scheduled_death,
+            polarity,
+        };
+        Payload {
+            config: self.config,
+            seed: self.seed,
+            origin: self.origin,
+            step: self.step,
+            next_id: self.next_id,
+            cells,
+        }
+    }
 }
 
 pub fn encode(sim: &Simulation) -> Vec<u8> {
@@ -55,9 +114,9 @@ pub fn decode(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
         return Err(err(format!("is truncated ({} bytes, header and digest need 24)", bytes.len())));
     }
     let version = u32::from_le_bytes(bytes[8..12].try_into().unwrap());
-    if version != SCHEMA_VERSION {
+    if version != SCHEMA_VERSION && version != 1 {
         return Err(err(format!(
-            "has schema version {version}; this build of turnover reads version {SCHEMA_VERSION} (use the turnover version that wrote it)"
+            "has schema version {version}; this build of turnover reads versions 1 to {SCHEMA_VERSION} (use the turnover version that wrote it)"
         )));
     }
     let len = u64::from_le_bytes(bytes[12..20].try_into().unwrap());
@@ -73,7 +132,13 @@ pub fn decode(bytes: &[u8]) -> Result<Simulation, CheckpointError> {
     if crc32fast::hash(&bytes[..end]) != stored {
         return Err(err("is corrupted (CRC-32 digest mismatch)".into()));
     }
-    let p: Payload = bincode::deserialize(&bytes[20..end]).map_err(|e| err(format!("is corrupted (payload: {e})")))?;
+    let corrupted = |e: bincode::Error| err(format!("is corrupted (payload: {e})"));
+    let body = &bytes[20..end];
+    let p: Payload = if version == 1 {
+        bincode::deserialize::<PayloadV1>(body).map_err(corrupted)?.upgrade()
+    } else {
+        bincode::deserialize(body).map_err(corrupted)?
+    };
     let config =
         Config::from_toml(&p.config, "checkpoint config").map_err(|e| err(format!("holds an invalid config: {e}")))?;
     check_cells(&p.cells, config.clones.len()).map_err(err)?;
@@ -94,6 +159,7 @@ fn check_cells(c: &Cells, n_clones: usize) -> Result<(), String> {
         c.alive.len(),
         c.death_time.len(),
         c.scheduled_death.len(),
+        c.polarity.len(),
     ];
     if lens.iter().any(|&l| l != n) {
         return Err("is inconsistent (cell arrays of different lengths)".into());

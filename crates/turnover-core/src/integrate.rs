@@ -22,12 +22,18 @@ pub struct Mobility {
 }
 
 impl Mobility {
+    /// The mobilities of `[model]`.
     pub fn new(p: &ModelParams) -> Self {
+        Self::with_scale(p, p.mobility_scale)
+    }
+
+    /// The mobilities of `[model]` with mu0 = `scale` (a clone's own mobility_scale).
+    pub fn with_scale(p: &ModelParams, scale: f64) -> Self {
         Mobility {
-            parallel: p.mobility_scale * p.mobility_parallel,
-            perpendicular: p.mobility_scale * p.mobility_perpendicular,
-            separation: p.mobility_scale * p.mobility_separation,
-            scale: p.mobility_scale,
+            parallel: scale * p.mobility_parallel,
+            perpendicular: scale * p.mobility_perpendicular,
+            separation: scale * p.mobility_separation,
+            scale,
             radius2: p.node_radius * p.node_radius,
             disk_rotational_drag: p.disk_rotational_drag,
         }
@@ -44,14 +50,27 @@ impl Mobility {
     }
 }
 
-/// Time derivatives (dc/dt, dphi/dt, db/dt) of one cell from its external node forces F_P, F_N
-/// and backbone force f_s:
-///   F = F_P + F_N,  tau = (b/2) e_perp . (F_P - F_N),  Q_b = (F_P - F_N) . e / 2 + f_s,
+/// Time derivatives (dc/dt, dphi/dt, db/dt) of one cell from its external node forces F_P, F_N,
+/// its backbone force f_s and the self-propulsion f_a p on its centre (docs/model.md, Motility):
+///   F = F_P + F_N + f_a p,  tau = (b/2) e_perp . (F_P - F_N),  Q_b = (F_P - F_N) . e / 2 + f_s,
 ///   dc/dt = mu_par (F.e) e + mu_perp (F.e_perp) e_perp,  dphi/dt = mu_phi(b) tau,  db/dt = mu_b Q_b.
 #[inline]
-pub fn velocities(m: &Mobility, e: Vec2, b: f64, f_p: Vec2, f_n: Vec2, f_s: f64, one_d: bool) -> (Vec2, f64, f64) {
+#[allow(clippy::too_many_arguments)]
+pub fn velocities(
+    m: &Mobility,
+    e: Vec2,
+    b: f64,
+    f_p: Vec2,
+    f_n: Vec2,
+    f_s: f64,
+    propulsion: Vec2,
+    one_d: bool,
+) -> (Vec2, f64, f64) {
     let n = [-e[1], e[0]];
-    let f = [f_p[0] + f_n[0], f_p[1] + f_n[1]];
+    let mut f = [f_p[0] + f_n[0], f_p[1] + f_n[1]];
+    if propulsion != [0.0, 0.0] {
+        f = [f[0] + propulsion[0], f[1] + propulsion[1]];
+    }
     let df = [f_p[0] - f_n[0], f_p[1] - f_n[1]];
     let q_b = 0.5 * (df[0] * e[0] + df[1] * e[1]) + f_s;
     let f_par = m.parallel * (f[0] * e[0] + f[1] * e[1]);
@@ -64,9 +83,26 @@ pub fn velocities(m: &Mobility, e: Vec2, b: f64, f_p: Vec2, f_n: Vec2, f_s: f64,
     ([f_par * e[0] + f_perp * n[0], f_par * e[1] + f_perp * n[1]], omega, m.separation * q_b)
 }
 
+/// The self-propulsion force f_a p of a cell, zero for a dead cell (docs/model.md, Motility).
+#[inline]
+pub fn propulsion(self_propulsion: f64, polarity: f64, alive: bool) -> Vec2 {
+    if self_propulsion == 0.0 || !alive {
+        return [0.0, 0.0];
+    }
+    let (s, c) = crate::state::sin_cos(polarity);
+    [self_propulsion * c, self_propulsion * s]
+}
+
 /// Inputs of one Euler step.
 pub struct StepInput<'a> {
-    pub mobility: Mobility,
+    /// Per clone.
+    pub mobility: &'a [Mobility],
+    /// f_a per clone.
+    pub self_propulsion: &'a [f64],
+    pub clone: &'a [u32],
+    pub alive: &'a [bool],
+    /// theta_i per cell.
+    pub polarity: &'a [f64],
     pub domain: &'a Domain,
     pub dt: f64,
     /// e_i of every cell at the start of the step.
@@ -97,13 +133,15 @@ pub fn euler_step(
             for k in 0..c.len() {
                 let i = chunk * CHUNK + k;
                 let e = inp.axis[i];
+                let clone = inp.clone[i] as usize;
                 let (v, omega, vb) = velocities(
-                    &inp.mobility,
+                    &inp.mobility[clone],
                     e,
                     b[k],
                     inp.node_force[2 * i],
                     inp.node_force[2 * i + 1],
                     inp.backbone[i],
+                    propulsion(inp.self_propulsion[clone], inp.polarity[i], inp.alive[i]),
                     one_d,
                 );
                 let dc = [inp.dt * v[0], inp.dt * v[1]];
@@ -129,4 +167,29 @@ pub fn euler_step(
                 disp[k] = (dc[0] * dc[0] + dc[1] * dc[1]).sqrt() + 0.5 * db.abs() + 0.5 * new_b * dphi.abs();
             }
         });
+}
+
+/// Rotational diffusion of the polarity of alive cells, d theta = sqrt(2 D_r dt) xi with xi
+/// standard normal keyed by (seed, step, cell id), wrapped into [-pi, pi) (docs/model.md,
+/// Motility). `rotational_diffusion` is D_r per clone.
+pub fn diffuse_polarity(rotational_diffusion: &[f64], dt: f64, seed: u64, step: u64, cells: &mut crate::state::Cells) {
+    if rotational_diffusion.iter().all(|&d| d == 0.0) {
+        return;
+    }
+    let amplitude: Vec<f64> = rotational_diffusion.iter().map(|&d| (2.0 * d * dt).sqrt()).collect();
+    let (clone, alive, id) = (&cells.clone, &cells.alive, &cells.id);
+    cells.polarity.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, theta)| {
+        for (k, t) in theta.iter_mut().enumerate() {
+            let i = chunk * CHUNK + k;
+            let a = amplitude[clone[i] as usize];
+            if a == 0.0 || !alive[i] {
+                continue;
+            }
+            let mut next = *t + a * crate::rng::normal(seed, step, crate::rng::Purpose::PolarityNoise, id[i]);
+            if !(-PI..PI).contains(&next) {
+                next = (next + PI).rem_euclid(2.0 * PI) - PI;
+            }
+            *t = next;
+        }
+    });
 }

@@ -6,7 +6,7 @@
 use rayon::prelude::*;
 
 use crate::domain::Domain;
-use crate::params::{Config, InitProtocol};
+use crate::params::{CellParams, Config, DivisionPolarity, InitProtocol};
 use crate::rng::{self, Purpose};
 use crate::state::{Cell, Cells};
 
@@ -92,33 +92,37 @@ pub fn degradation_rate(e: f64, degradation_time: f64, threshold: f64) -> f64 {
 }
 
 /// The random draws of the cell cycle, each keyed by (seed, purpose, cell id) (decision 0003): a
-/// cell's draws do not depend on anything else that happens in the run.
+/// cell's draws do not depend on anything else that happens in the run. Rates are those of the
+/// cell's clone (`params`, by clone index).
 #[derive(Clone, Copy)]
 pub(crate) struct Draws<'a> {
     pub config: &'a Config,
+    pub params: &'a [CellParams],
+    /// The competing (not passive) clones, by index: the labels a random draw can give.
+    pub competing: &'a [u32],
     pub seed: u64,
 }
 
 impl Draws<'_> {
-    /// A clone index, uniform over the config's clones.
+    /// A clone index, uniform over the competing clones.
     pub fn random_clone(&self, purpose: Purpose, id: u64) -> u32 {
-        let n = self.config.clones.len();
-        ((rng::uniform(self.seed, 0, purpose, id) * n as f64) as usize).min(n - 1) as u32
+        let n = self.competing.len();
+        self.competing[((rng::uniform(self.seed, 0, purpose, id) * n as f64) as usize).min(n - 1)]
     }
 
-    /// gamma_i of a newborn: growth_rate (1 + noise u), u uniform in [-1, 1].
-    pub fn newborn_growth_rate(&self, id: u64) -> f64 {
-        let m = &self.config.model;
-        if m.growth_rate_noise == 0.0 {
-            return m.growth_rate;
+    /// gamma_i of a newborn of `clone`: growth_rate (1 + noise u), u uniform in [-1, 1].
+    pub fn newborn_growth_rate(&self, id: u64, clone: u32) -> f64 {
+        let p = &self.params[clone as usize];
+        if p.growth_rate_noise == 0.0 {
+            return p.growth_rate;
         }
-        m.growth_rate * (1.0 + m.growth_rate_noise * (2.0 * rng::uniform(self.seed, 0, Purpose::GrowthRate, id) - 1.0))
+        p.growth_rate * (1.0 + p.growth_rate_noise * (2.0 * rng::uniform(self.seed, 0, Purpose::GrowthRate, id) - 1.0))
     }
 
     /// Constant death rate k_death as an exponential lifetime drawn at birth: the first step
     /// end at or after it is the death step, which has the per-step probability 1 - e^{-k dt}.
-    pub fn lifetime_end(&self, id: u64, birth: f64) -> f64 {
-        let k = self.config.model.death_rate;
+    pub fn lifetime_end(&self, id: u64, birth: f64, clone: u32) -> f64 {
+        let k = self.params[clone as usize].death_rate;
         if k == 0.0 {
             return f64::INFINITY;
         }
@@ -127,14 +131,24 @@ impl Draws<'_> {
     }
 
     /// Death time of a cell alive at `t` whose birth is unknown (death is memoryless).
-    pub fn remaining_lifetime_end(&self, id: u64, t: f64) -> f64 {
-        let k = self.config.model.death_rate;
+    pub fn remaining_lifetime_end(&self, id: u64, t: f64, clone: u32) -> f64 {
+        let k = self.params[clone as usize].death_rate;
         if k == 0.0 {
             return f64::INFINITY;
         }
         let u = rng::uniform(self.seed, t.to_bits(), Purpose::RestartLifetime, id);
         t - (1.0 - u).ln() / k
     }
+
+    /// A uniform polarity theta in [-pi, pi).
+    pub fn random_polarity(&self, id: u64) -> f64 {
+        random_polarity(self.seed, id)
+    }
+}
+
+/// The uniform polarity theta in [-pi, pi) of cell `id` at the fill (or at its birth).
+pub(crate) fn random_polarity(seed: u64, id: u64) -> f64 {
+    std::f64::consts::TAU * rng::uniform(seed, 0, Purpose::Polarity, id) - std::f64::consts::PI
 }
 
 /// Cells per parallel task (fixed, so that results never depend on thread count).
@@ -151,10 +165,10 @@ pub(crate) fn end_of_step(
     next_id: &mut u64,
     t_next: f64,
 ) -> Option<Vec<u32>> {
-    let m = &draws.config.model;
     let dt = draws.config.dt;
+    let params = draws.params;
     let c = &mut *cells;
-    let (rate, scheduled) = (&c.growth_rate, &c.scheduled_death);
+    let (rate, scheduled, clone) = (&c.growth_rate, &c.scheduled_death, &c.clone);
     c.growth_progress
         .par_chunks_mut(CHUNK)
         .zip(c.alive.par_chunks_mut(CHUNK))
@@ -164,7 +178,8 @@ pub(crate) fn end_of_step(
             for k in 0..g.len() {
                 let i = chunk * CHUNK + k;
                 if alive[k] {
-                    g[k] += dt * rate[i] * growth_regulation(backbone[i], m.stall_force, m.growth_steepness);
+                    let p = &params[clone[i] as usize];
+                    g[k] += dt * rate[i] * growth_regulation(backbone[i], p.stall_force, p.growth_steepness);
                     if scheduled[i] <= t_next {
                         alive[k] = false;
                         death[k] = t_next;
@@ -180,9 +195,9 @@ pub(crate) fn end_of_step(
             mothers.push(i);
         }
     }
-    let limit = m.degradation_time - 0.5 * dt;
     let c = &*cells;
-    let expired = |i: usize| !c.alive[i] && t_next - c.death_time[i] >= limit;
+    let expired =
+        |i: usize| !c.alive[i] && t_next - c.death_time[i] >= params[c.clone[i] as usize].degradation_time - 0.5 * dt;
     let keep: Option<Vec<bool>> = (0..c.len()).any(expired).then(|| (0..c.len()).map(|i| !expired(i)).collect());
     if mothers.is_empty() && keep.is_none() {
         return None;
@@ -217,18 +232,24 @@ fn divide(cells: &mut Cells, i: usize, t: f64, draws: Draws, domain: &Domain, ne
         if m.division_angle_noise > 0.0 && !one_d {
             angle += m.division_angle_noise * (2.0 * rng::uniform(draws.seed, 0, Purpose::DivisionAngle, id) - 1.0);
         }
+        let clone = if inherit { mother.clone } else { draws.random_clone(Purpose::Label, id) };
+        let polarity = match m.division_polarity {
+            DivisionPolarity::Inherit => mother.polarity,
+            DivisionPolarity::Random => draws.random_polarity(id),
+        };
         let daughter = Cell {
             id,
             parent: mother.id as i64,
-            clone: if inherit { mother.clone } else { draws.random_clone(Purpose::Label, id) },
+            clone,
             center: domain.wrap(x),
             angle,
             separation: 0.0,
             growth_progress: mother.growth_progress - 1.0,
-            growth_rate: draws.newborn_growth_rate(id),
+            growth_rate: draws.newborn_growth_rate(id, clone),
             alive: true,
             death_time: f64::NAN,
-            scheduled_death: draws.lifetime_end(id, t),
+            scheduled_death: draws.lifetime_end(id, t, clone),
+            polarity,
         };
         if k == 0 {
             cells.set(i, daughter);
@@ -238,24 +259,29 @@ fn divide(cells: &mut Cells, i: usize, t: f64, draws: Draws, domain: &Domain, ne
     }
 }
 
-/// Protocol "relabel": every cell gets a random clone at t = 0.
+/// Protocol "relabel": every cell of a competing clone gets a random competing clone at t = 0
+/// (passive cells keep theirs).
 pub(crate) fn relabel_all(cells: &mut Cells, draws: Draws) {
     for i in 0..cells.len() {
-        cells.clone[i] = draws.random_clone(Purpose::Relabel, cells.id[i]);
+        if draws.competing.contains(&cells.clone[i]) {
+            cells.clone[i] = draws.random_clone(Purpose::Relabel, cells.id[i]);
+        }
     }
 }
 
-/// S(E, .) of each clone (by index) and of the equilibration's E.
+/// S(E, .) and T_deg of each clone (by index), and S of the equilibration's E.
 #[derive(Clone, Debug)]
 pub(crate) struct Degradations {
     clone: Vec<Degradation>,
+    time: Vec<f64>,
     equilibration: Degradation,
 }
 
 impl Degradations {
-    pub fn of(cfg: &Config) -> Self {
+    pub fn of(cfg: &Config, params: &[CellParams]) -> Self {
         Degradations {
             clone: cfg.clones.iter().map(|c| Degradation::new(c.degradation_factor)).collect(),
+            time: params.iter().map(|p| p.degradation_time).collect(),
             equilibration: Degradation::new(cfg.init.equilibration_degradation_factor),
         }
     }
@@ -266,12 +292,10 @@ impl Degradations {
         if cells.alive[i] {
             return 1.0;
         }
-        let d = if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 {
-            &self.equilibration
-        } else {
-            &self.clone[cells.clone[i] as usize]
-        };
-        d.scale((t - cells.death_time[i]) / cfg.model.degradation_time)
+        let k = cells.clone[i] as usize;
+        let d =
+            if cfg.init.protocol == InitProtocol::Relabel && t < 0.0 { &self.equilibration } else { &self.clone[k] };
+        d.scale((t - cells.death_time[i]) / self.time[k])
     }
 }
 

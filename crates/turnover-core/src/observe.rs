@@ -7,10 +7,11 @@
 
 use crate::domain::{Domain, Vec2};
 use crate::forces::{self, ContactContext};
+use crate::integrate::{self, Mobility};
 use crate::neighbors::NeighborList;
 use crate::params::Config;
 use crate::shape::{cell_area, cell_area_within};
-use crate::state::Cells;
+use crate::state::{sin_cos, Cells};
 
 pub type Tensor = [[f64; 2]; 2];
 
@@ -34,6 +35,12 @@ pub struct Observation {
     pub virial_wall: Tensor,
     /// Sum over nodes of |F_wall| (disk; zero otherwise).
     pub wall_force: f64,
+    /// Sum over the alive cells of each clone of the centre speed |dc/dt| (docs/model.md,
+    /// Equations of motion and Motility).
+    pub speed: Vec<f64>,
+    /// Sum over the alive cells of each clone of the polarity p = (cos theta, sin theta); its
+    /// length over the count is the polar order.
+    pub polarity: Vec<Vec2>,
     /// Contacting node pairs (each once) between two alive cells, by clone: entry
     /// `k * n_clones + l` counts the pairs of a clone-k node and a clone-l node, symmetric.
     pub contacts: Vec<u64>,
@@ -44,7 +51,8 @@ pub struct Observation {
 /// Per annulus k (rows) and clone (columns, row-major), sums of area weights w_ik.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Annuli {
-    /// r_k = R_c sqrt(k / n_a), k = 0..n_a; the last annulus extends past r_{n_a} = R_c.
+    /// r_k = R sqrt(k / n_a), k = 0..n_a, R = observe.annulus_radius (default the wall's R_c);
+    /// the last annulus extends past r_{n_a} = R.
     pub edges: Vec<f64>,
     pub alive: Vec<f64>,
     pub dead: Vec<f64>,
@@ -68,6 +76,12 @@ pub struct ObserveInput<'a> {
     pub axis: &'a [Vec2],
     pub neighbors: &'a NeighborList,
     pub backbone: &'a [f64],
+    /// External force per node (2 per cell), for the velocities.
+    pub node_force: &'a [Vec2],
+    /// Per clone.
+    pub mobility: &'a [Mobility],
+    /// f_a per clone.
+    pub self_propulsion: &'a [f64],
 }
 
 pub fn collect(inp: &ObserveInput) -> Observation {
@@ -85,15 +99,33 @@ pub fn collect(inp: &ObserveInput) -> Observation {
         virial_backbone: [[0.0; 2]; 2],
         virial_wall: [[0.0; 2]; 2],
         wall_force: 0.0,
+        speed: vec![0.0; n_clones],
+        polarity: vec![[0.0; 2]; n_clones],
         contacts: vec![0; n_clones * n_clones],
         annuli: None,
     };
+    let one_d = inp.contact.domain.is_1d();
     for i in 0..c.len() {
         let k = c.clone[i] as usize;
         if c.alive[i] {
             o.alive[k] += 1;
             o.interacting[k] += 1;
             o.backbone_force_alive[k] += inp.backbone[i];
+            let propulsion = integrate::propulsion(inp.self_propulsion[k], c.polarity[i], true);
+            let (f_p, f_n) = (inp.node_force[2 * i], inp.node_force[2 * i + 1]);
+            let (v, _, _) = integrate::velocities(
+                &inp.mobility[k],
+                inp.axis[i],
+                c.separation[i],
+                f_p,
+                f_n,
+                inp.backbone[i],
+                propulsion,
+                one_d,
+            );
+            o.speed[k] += (v[0] * v[0] + v[1] * v[1]).sqrt();
+            let (sin, cos) = sin_cos(c.polarity[i]);
+            o.polarity[k] = [o.polarity[k][0] + cos, o.polarity[k][1] + sin];
         } else {
             o.dead[k] += 1;
             o.backbone_force_dead[k] += inp.backbone[i];
@@ -127,7 +159,7 @@ pub fn collect(inp: &ObserveInput) -> Observation {
                 add_outer(&mut o.virial_wall, x, x, -magnitude / rho);
             }
         }
-        o.annuli = Some(annuli(inp, radius, &share));
+        o.annuli = Some(annuli(inp, inp.config.observe.annulus_radius.unwrap_or(radius), &share));
     }
     o
 }

@@ -108,12 +108,90 @@ impl Geometry {
     }
 }
 
+/// A clone: its degradation factor E and, optionally, its own cell parameters; an omitted one
+/// follows `[model]` (docs/model.md, Cell types).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CloneSpec {
     pub name: String,
     /// E of S(E, g_deg); +inf and -inf are the limits of docs/model.md, Degradation.
     pub degradation_factor: f64,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub growth_rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub growth_steepness: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stall_force: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub growth_rate_noise: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub death_rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub degradation_time: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mobility_scale: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub self_propulsion: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rotational_diffusion: Option<f64>,
+}
+
+impl CloneSpec {
+    /// A clone defined by E alone (every cell parameter from `[model]`).
+    pub fn new(name: impl Into<String>, degradation_factor: f64) -> Self {
+        CloneSpec {
+            name: name.into(),
+            degradation_factor,
+            growth_rate: None,
+            growth_steepness: None,
+            stall_force: None,
+            growth_rate_noise: None,
+            death_rate: None,
+            degradation_time: None,
+            mobility_scale: None,
+            self_propulsion: None,
+            rotational_diffusion: None,
+        }
+    }
+}
+
+/// The cell parameters of one clone after resolution: the clone's own values where it gives
+/// them, `[model]`'s otherwise.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct CellParams {
+    pub growth_rate: f64,
+    pub growth_steepness: f64,
+    pub stall_force: f64,
+    pub growth_rate_noise: f64,
+    pub death_rate: f64,
+    pub degradation_time: f64,
+    pub mobility_scale: f64,
+    pub self_propulsion: f64,
+    pub rotational_diffusion: f64,
+}
+
+impl CellParams {
+    /// Passive cells never grow, divide or die (growth_rate = 0 and death_rate = 0); they are
+    /// not "competing" (random labels and relabelling skip them).
+    pub fn is_passive(&self) -> bool {
+        self.growth_rate == 0.0 && self.death_rate == 0.0
+    }
+
+    /// Every value in range; `prefix` is "model" or "clones[k]".
+    fn validate(&self, prefix: &str) -> Result<(), ConfigError> {
+        let f = |name: &str| format!("{prefix}.{name}");
+        non_negative(&f("growth_rate"), self.growth_rate)?;
+        positive(&f("growth_steepness"), self.growth_steepness)?;
+        positive(&f("stall_force"), self.stall_force)?;
+        if !(self.growth_rate_noise.is_finite() && (0.0..1.0).contains(&self.growth_rate_noise)) {
+            return Err(ConfigError::value(f("growth_rate_noise"), self.growth_rate_noise, "must lie in [0, 1)"));
+        }
+        non_negative(&f("death_rate"), self.death_rate)?;
+        positive(&f("degradation_time"), self.degradation_time)?;
+        positive(&f("mobility_scale"), self.mobility_scale)?;
+        non_negative(&f("self_propulsion"), self.self_propulsion)?;
+        non_negative(&f("rotational_diffusion"), self.rotational_diffusion)
+    }
 }
 
 /// How contacts of two dead cells combine their degradation scales \[PROPOSED: product\].
@@ -122,6 +200,16 @@ pub struct CloneSpec {
 pub enum DeadContactRule {
     Product,
     Min,
+}
+
+/// The polarity of a newborn (docs/model.md, Motility).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DivisionPolarity {
+    /// Both daughters keep the mother's theta.
+    Inherit,
+    /// Each daughter draws theta uniformly in [-pi, pi).
+    Random,
 }
 
 /// Model parameters (docs/model.md, from Contact force to Degradation, and Parameters).
@@ -172,6 +260,13 @@ pub struct ModelParams {
     pub backbone_extension: bool,
     /// Daughters' angle = mother's + a xi, xi ~ U(-1, 1), in radians \[PROPOSED: 0\].
     pub division_angle_noise: f64,
+    /// f_a, self-propulsion force on the cell centre along the polarity p_i = (cos theta_i,
+    /// sin theta_i) (docs/model.md, Motility) \[beyond the paper: 0\].
+    pub self_propulsion: f64,
+    /// D_r, rotational diffusion of the polarity: d theta = sqrt(2 D_r dt) xi \[beyond the paper: 0\].
+    pub rotational_diffusion: f64,
+    /// The daughters' polarity: the mother's, or a new uniform one \[PROPOSED: inherit\].
+    pub division_polarity: DivisionPolarity,
     /// Growth, death, division on; false gives frozen cells (mechanics only).
     pub lifecycle: bool,
 }
@@ -200,6 +295,9 @@ impl Default for ModelParams {
             degrade_backbone: false,
             backbone_extension: true,
             division_angle_noise: 0.0,
+            self_propulsion: 0.0,
+            rotational_diffusion: 0.0,
+            division_polarity: DivisionPolarity::Inherit,
             lifecycle: true,
         }
     }
@@ -209,6 +307,21 @@ impl ModelParams {
     /// K_w after resolution (defaults to K).
     pub fn wall_k(&self) -> f64 {
         self.wall_stiffness.unwrap_or(self.hertz_stiffness)
+    }
+
+    /// The cell parameters of `[model]`, before any clone's overrides.
+    fn cell_params(&self) -> CellParams {
+        CellParams {
+            growth_rate: self.growth_rate,
+            growth_steepness: self.growth_steepness,
+            stall_force: self.stall_force,
+            growth_rate_noise: self.growth_rate_noise,
+            death_rate: self.death_rate,
+            degradation_time: self.degradation_time,
+            mobility_scale: self.mobility_scale,
+            self_propulsion: self.self_propulsion,
+            rotational_diffusion: self.rotational_diffusion,
+        }
     }
 }
 
@@ -226,15 +339,93 @@ pub enum InitProtocol {
 #[serde(deny_unknown_fields, default)]
 pub struct InitParams {
     pub protocol: InitProtocol,
-    /// Cells of the random fill per unit area (2D) or length (1D) \[PROPOSED, 0.1\].
+    /// Cells of the random fill per unit area (2D) or length (1D) \[PROPOSED, 0.1\]; not used
+    /// when `regions` are given.
     pub density: f64,
     /// E of every cell during t < 0 under protocol "relabel" \[PROPOSED, 0\].
     pub equilibration_degradation_factor: f64,
+    /// A fill by region (docs/model.md, Initialisation): each region gets its own cells; empty
+    /// = one fill of the whole domain at `density` with random labels.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<Region>,
 }
 
 impl Default for InitParams {
     fn default() -> Self {
-        InitParams { protocol: InitProtocol::RandomLabels, density: 0.1, equilibration_degradation_factor: 0.0 }
+        InitParams {
+            protocol: InitProtocol::RandomLabels,
+            density: 0.1,
+            equilibration_degradation_factor: 0.0,
+            regions: Vec::new(),
+        }
+    }
+}
+
+/// One region of the initial fill: round(density x area) cells whose centres lie in `shape`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Region {
+    pub shape: RegionShape,
+    /// The clone of its cells, by name; omitted = a random competing clone per cell.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clone: Option<String>,
+    /// Cells per unit area.
+    pub density: f64,
+    /// g of every cell placed, in [0, 1); omitted = uniform in [0, 1) as in the plain fill.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub growth_progress: Option<f64>,
+}
+
+/// Where a region lies (2D geometries; lengths in node diameters, the disk's centre is the origin).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
+pub enum RegionShape {
+    Disk {
+        radius: f64,
+        #[serde(default)]
+        center: [f64; 2],
+    },
+    Annulus {
+        inner_radius: f64,
+        outer_radius: f64,
+        #[serde(default)]
+        center: [f64; 2],
+    },
+    Rectangle {
+        lower: [f64; 2],
+        upper: [f64; 2],
+    },
+    /// The domain less every other region.
+    Rest,
+}
+
+impl RegionShape {
+    /// Whether a point lies in the shape (`Rest` is decided by the caller).
+    pub fn contains(&self, x: [f64; 2]) -> bool {
+        let r = |c: [f64; 2]| ((x[0] - c[0]).powi(2) + (x[1] - c[1]).powi(2)).sqrt();
+        match *self {
+            RegionShape::Disk { radius, center } => r(center) < radius,
+            RegionShape::Annulus { inner_radius, outer_radius, center } => {
+                (inner_radius..outer_radius).contains(&r(center))
+            }
+            RegionShape::Rectangle { lower, upper } => {
+                (lower[0]..upper[0]).contains(&x[0]) && (lower[1]..upper[1]).contains(&x[1])
+            }
+            RegionShape::Rest => false,
+        }
+    }
+
+    /// The shape's area (`Rest`: None, the domain's remainder).
+    pub fn area(&self) -> Option<f64> {
+        use std::f64::consts::PI;
+        match *self {
+            RegionShape::Disk { radius, .. } => Some(PI * radius * radius),
+            RegionShape::Annulus { inner_radius, outer_radius, .. } => {
+                Some(PI * (outer_radius * outer_radius - inner_radius * inner_radius))
+            }
+            RegionShape::Rectangle { lower, upper } => Some((upper[0] - lower[0]) * (upper[1] - lower[1])),
+            RegionShape::Rest => None,
+        }
     }
 }
 
@@ -283,6 +474,10 @@ pub struct ObserveParams {
     pub checkpoint_every: f64,
     /// n_a, equal-area annuli of the disk \[SEED equal area; PROPOSED 10\].
     pub annulus_count: usize,
+    /// R of the annuli r_k = R sqrt(k / n_a): the colony's edge; omitted = the wall's radius
+    /// (a soft confinement by passive tissue sets it to the colony's radius).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub annulus_radius: Option<f64>,
     /// Named groups of annuli; default wall = outermost, bulk = innermost \[PROPOSED\].
     pub regions: BTreeMap<String, Vec<usize>>,
 }
@@ -294,6 +489,7 @@ impl Default for ObserveParams {
             snapshot_every: 0.0,
             checkpoint_every: 100.0,
             annulus_count: 10,
+            annulus_radius: None,
             regions: BTreeMap::new(),
         }
     }
@@ -340,6 +536,25 @@ impl Config {
         }
         self.validate()?;
         Ok(self)
+    }
+
+    /// The resolved cell parameters of each clone, in the order of `clones`.
+    pub fn clone_params(&self) -> Vec<CellParams> {
+        let m = self.model.cell_params();
+        self.clones
+            .iter()
+            .map(|c| CellParams {
+                growth_rate: c.growth_rate.unwrap_or(m.growth_rate),
+                growth_steepness: c.growth_steepness.unwrap_or(m.growth_steepness),
+                stall_force: c.stall_force.unwrap_or(m.stall_force),
+                growth_rate_noise: c.growth_rate_noise.unwrap_or(m.growth_rate_noise),
+                death_rate: c.death_rate.unwrap_or(m.death_rate),
+                degradation_time: c.degradation_time.unwrap_or(m.degradation_time),
+                mobility_scale: c.mobility_scale.unwrap_or(m.mobility_scale),
+                self_propulsion: c.self_propulsion.unwrap_or(m.self_propulsion),
+                rotational_diffusion: c.rotational_diffusion.unwrap_or(m.rotational_diffusion),
+            })
+            .collect()
     }
 
     pub fn dimension(&self) -> usize {
@@ -400,19 +615,14 @@ impl Config {
             positive("model.wall_stiffness", k_w)?;
         }
         in_range("model.node_weight_at_birth", m.node_weight_at_birth, 0.0, 1.0, "must lie in (0, 1]", true)?;
-        positive("model.mobility_scale", m.mobility_scale)?;
         positive("model.mobility_parallel", m.mobility_parallel)?;
         positive("model.mobility_perpendicular", m.mobility_perpendicular)?;
         positive("model.mobility_separation", m.mobility_separation)?;
-        non_negative("model.growth_rate", m.growth_rate)?;
-        positive("model.growth_steepness", m.growth_steepness)?;
-        positive("model.stall_force", m.stall_force)?;
-        in_range("model.growth_rate_noise", m.growth_rate_noise, 0.0, 1.0, "must lie in [0, 1)", false)?;
-        if m.growth_rate_noise >= 1.0 {
-            return Err(ConfigError::value("model.growth_rate_noise", m.growth_rate_noise, "must lie in [0, 1)"));
+        m.cell_params().validate("model")?;
+        // the merged values: after [model] passed, an error here is the clone's own value
+        for (k, p) in self.clone_params().iter().enumerate() {
+            p.validate(&format!("clones[{k}]"))?;
         }
-        non_negative("model.death_rate", m.death_rate)?;
-        positive("model.degradation_time", m.degradation_time)?;
         in_range(
             "model.effective_removal_threshold",
             m.effective_removal_threshold,
@@ -436,6 +646,7 @@ impl Config {
             ));
         }
         positive("init.density", self.init.density)?;
+        self.validate_regions()?;
         finite("init.equilibration_degradation_factor", self.init.equilibration_degradation_factor)?;
         non_negative("run.equilibration_time", self.run.equilibration_time)?;
         finite("run.final_time", self.run.final_time)?;
@@ -455,6 +666,9 @@ impl Config {
         positive("observe.every", o.every)?;
         non_negative("observe.snapshot_every", o.snapshot_every)?;
         positive("observe.checkpoint_every", o.checkpoint_every)?;
+        if let Some(r) = o.annulus_radius {
+            positive("observe.annulus_radius", r)?;
+        }
         if o.annulus_count == 0 || o.annulus_count > 10_000 {
             return Err(ConfigError::new(
                 "observe.annulus_count",
@@ -476,6 +690,93 @@ impl Config {
             return Err(ConfigError::value("neighbors.skin", self.neighbors.skin, "must be <= 2 node diameters"));
         }
         self.validate_size()
+    }
+
+    /// Each region names a clone that exists, lies inside the domain, and there is at most one
+    /// "rest"; and some clone competes, so that random labels have a clone to draw.
+    fn validate_regions(&self) -> Result<(), ConfigError> {
+        let params = self.clone_params();
+        if params.iter().all(CellParams::is_passive) && self.model.lifecycle {
+            return Err(ConfigError::new(
+                "clones",
+                "every clone is passive (growth_rate = 0 and death_rate = 0); at least one must grow or die",
+            ));
+        }
+        let regions = &self.init.regions;
+        if !regions.is_empty() && self.dimension() == 1 {
+            return Err(ConfigError::new("init.regions", "regions are for the 2D geometries (periodic-2d, disk)"));
+        }
+        for (k, region) in regions.iter().enumerate() {
+            let field = |name: &str| format!("init.regions[{k}].{name}");
+            positive(&field("density"), region.density)?;
+            if let Some(g) = region.growth_progress {
+                if !(g.is_finite() && (0.0..1.0).contains(&g)) {
+                    return Err(ConfigError::value(field("growth_progress"), g, "must lie in [0, 1) (g = 1 divides)"));
+                }
+            }
+            if let Some(name) = &region.clone {
+                if !self.clones.iter().any(|c| &c.name == name) {
+                    let names: Vec<&str> = self.clones.iter().map(|c| c.name.as_str()).collect();
+                    return Err(ConfigError::new(
+                        field("clone"),
+                        format!("{name:?} is not a clone (the clones are {})", names.join(", ")),
+                    ));
+                }
+            }
+            let fits = match region.shape {
+                RegionShape::Disk { radius, center } => {
+                    positive(&field("shape.radius"), radius)?;
+                    self.circle_fits(center, radius)
+                }
+                RegionShape::Annulus { inner_radius, outer_radius, center } => {
+                    non_negative(&field("shape.inner_radius"), inner_radius)?;
+                    if !(outer_radius.is_finite() && outer_radius > inner_radius) {
+                        return Err(ConfigError::value(
+                            field("shape.outer_radius"),
+                            outer_radius,
+                            "must be finite and > inner_radius",
+                        ));
+                    }
+                    self.circle_fits(center, outer_radius)
+                }
+                RegionShape::Rectangle { lower, upper } => {
+                    if !(0..2).all(|a| lower[a].is_finite() && upper[a].is_finite() && upper[a] > lower[a]) {
+                        return Err(ConfigError::new(
+                            field("shape"),
+                            format!("rectangle lower = {lower:?}, upper = {upper:?}: each upper must exceed its lower"),
+                        ));
+                    }
+                    match self.geometry {
+                        Geometry::Periodic2d { size } => (0..2).all(|a| lower[a] >= 0.0 && upper[a] <= size[a]),
+                        Geometry::Disk { radius } => [lower, upper, [lower[0], upper[1]], [upper[0], lower[1]]]
+                            .iter()
+                            .all(|p| (p[0] * p[0] + p[1] * p[1]).sqrt() <= radius),
+                        Geometry::Periodic1d { .. } => false,
+                    }
+                }
+                RegionShape::Rest => {
+                    if regions[..k].iter().any(|r| r.shape == RegionShape::Rest) {
+                        return Err(ConfigError::new(field("shape"), "only one region may be the rest"));
+                    }
+                    true
+                }
+            };
+            if !fits {
+                return Err(ConfigError::new(
+                    field("shape"),
+                    "must lie inside the domain (the periodic box [0, L) or the disk)",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn circle_fits(&self, center: [f64; 2], radius: f64) -> bool {
+        match self.geometry {
+            Geometry::Periodic2d { size } => (0..2).all(|a| center[a] - radius >= 0.0 && center[a] + radius <= size[a]),
+            Geometry::Disk { radius: wall } => (center[0] * center[0] + center[1] * center[1]).sqrt() + radius <= wall,
+            Geometry::Periodic1d { .. } => false,
+        }
     }
 
     /// The clock t = -T_eq + n dt must resolve a step over the whole run: beyond

@@ -33,6 +33,10 @@ pub enum Purpose {
     Relabel = 8,
     /// Lifetimes of cells given to `from_cells`, keyed by the start time.
     RestartLifetime = 9,
+    /// A polarity drawn at the fill or at division (division_polarity = "random").
+    Polarity = 10,
+    /// Rotational diffusion of the polarity, keyed by the step.
+    PolarityNoise = 11,
 }
 
 /// Two independent uniforms in [0, 1) for (seed, counter, purpose, id); only the low 56 bits
@@ -43,6 +47,13 @@ pub fn uniform2(seed: u64, counter: u64, purpose: Purpose, id: u64) -> [f64; 2] 
     let r = philox4x32(ctr, [seed as u32, (seed >> 32) as u32]);
     let to_unit = |hi: u32, lo: u32| ((((hi as u64) << 32) | lo as u64) >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
     [to_unit(r[0], r[1]), to_unit(r[2], r[3])]
+}
+
+/// A standard normal deviate (Box-Muller on one pair of uniforms).
+pub fn normal(seed: u64, counter: u64, purpose: Purpose, id: u64) -> f64 {
+    let [u1, u2] = uniform2(seed, counter, purpose, id);
+    // 1 - u1 lies in (0, 1]: the logarithm is finite
+    (-2.0 * (1.0 - u1).ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 /// A uniform in [0, 1).
@@ -72,6 +83,21 @@ mod tests {
         }
         // standard error of the mean of U(0,1) is 1/sqrt(12 n) = 9.1e-4; allow 5 sigma
         assert!((sum / n as f64 - 0.5).abs() < 5.0 * (1.0 / (12.0 * n as f64)).sqrt());
+    }
+
+    #[test]
+    fn normals_have_mean_zero_and_unit_variance() {
+        let n = 100_000;
+        let (mut sum, mut sum2) = (0.0, 0.0);
+        for i in 0..n {
+            let x = normal(7, i, Purpose::PolarityNoise, 3);
+            sum += x;
+            sum2 += x * x;
+        }
+        let (mean, var) = (sum / n as f64, sum2 / n as f64 - (sum / n as f64).powi(2));
+        // standard errors: 1/sqrt(n) = 3.2e-3 for the mean, sqrt(2/n) = 4.5e-3 for the variance; 5 sigma
+        assert!(mean.abs() < 5.0 / (n as f64).sqrt(), "mean {mean}");
+        assert!((var - 1.0).abs() < 5.0 * (2.0 / n as f64).sqrt(), "variance {var}");
     }
 
     #[test]

@@ -14,7 +14,7 @@ use rayon::prelude::*;
 
 use crate::neighbors::NeighborList;
 use crate::observe::{self, Observation, ObserveInput};
-use crate::params::{Config, InitProtocol};
+use crate::params::{CellParams, Config, InitProtocol};
 use crate::state::{Cell, Cells};
 
 /// Forces of the current state, as reported to users.
@@ -33,7 +33,12 @@ const CHUNK: usize = 512;
 pub struct Simulation {
     config: Config,
     domain: Domain,
-    mobility: Mobility,
+    /// The resolved cell parameters of each clone, and what follows from them.
+    clone_params: Vec<CellParams>,
+    competing: Vec<u32>,
+    mobility: Vec<Mobility>,
+    self_propulsion: Vec<f64>,
+    rotational_diffusion: Vec<f64>,
     degradation: Degradations,
     seed: u64,
     /// Time at step 0; t = origin + step dt.
@@ -68,7 +73,8 @@ impl Simulation {
         Ok(sim)
     }
 
-    /// Start from given cells at `time`. Lifetimes are drawn afresh (death is memoryless).
+    /// Start from given cells at `time`. Lifetimes are drawn afresh (death is memoryless); a NaN
+    /// polarity is replaced by a uniform random one.
     pub fn from_cells(config: Config, seed: u64, time: f64, cells: Vec<Cell>) -> Result<Self, ConfigError> {
         if !time.is_finite() {
             return Err(ConfigError::value("time", time, "must be finite"));
@@ -76,6 +82,9 @@ impl Simulation {
         let mut sim = Self::empty(config, seed, time)?;
         let mut seen = HashSet::new();
         for (k, mut c) in cells.into_iter().enumerate() {
+            if c.polarity.is_nan() {
+                c.polarity = sim.draws().random_polarity(c.id);
+            }
             init::check_cell(&sim.config, &sim.domain, k, &mut c, time)?;
             if !seen.insert(c.id) {
                 return Err(ConfigError::new(
@@ -85,8 +94,8 @@ impl Simulation {
             }
             // fresh draws, independent of those at the cells' births (which would make old
             // cells outlive their expected remaining lifetime when the run's own seed is reused)
-            c.growth_rate = sim.draws().newborn_growth_rate(c.id);
-            c.scheduled_death = sim.draws().remaining_lifetime_end(c.id, time);
+            c.growth_rate = sim.draws().newborn_growth_rate(c.id, c.clone);
+            c.scheduled_death = sim.draws().remaining_lifetime_end(c.id, time, c.clone);
             sim.next_id = sim.next_id.max(c.id + 1);
             sim.cells.push(c);
         }
@@ -113,10 +122,16 @@ impl Simulation {
         let config = config.resolve()?;
         let pool = build_pool(config.threads)?;
         let contact = 2.0 * config.model.node_radius;
+        let clone_params = config.clone_params();
+        let competing = (0..clone_params.len() as u32).filter(|&k| !clone_params[k as usize].is_passive()).collect();
         Ok(Simulation {
             domain: Domain::from_geometry(&config.geometry),
-            mobility: Mobility::new(&config.model),
-            degradation: Degradations::of(&config),
+            mobility: clone_params.iter().map(|p| Mobility::with_scale(&config.model, p.mobility_scale)).collect(),
+            self_propulsion: clone_params.iter().map(|p| p.self_propulsion).collect(),
+            rotational_diffusion: clone_params.iter().map(|p| p.rotational_diffusion).collect(),
+            degradation: Degradations::of(&config, &clone_params),
+            clone_params,
+            competing,
             seed,
             origin,
             step: 0,
@@ -234,6 +249,9 @@ impl Simulation {
             axis: &w.axis,
             neighbors: &w.neighbors,
             backbone: &w.backbone,
+            node_force: &w.node_force,
+            mobility: &self.mobility,
+            self_propulsion: &self.self_propulsion,
         })
     }
 
@@ -290,7 +308,12 @@ impl Simulation {
     }
 
     fn draws(&self) -> Draws<'_> {
-        Draws { config: &self.config, seed: self.seed }
+        Draws { config: &self.config, params: &self.clone_params, competing: &self.competing, seed: self.seed }
+    }
+
+    /// The resolved cell parameters of each clone (`Config::clone_params`).
+    pub fn clone_params(&self) -> &[CellParams] {
+        &self.clone_params
     }
 
     fn contact_context(&self) -> ContactContext<'_> {
@@ -311,7 +334,11 @@ impl Simulation {
         self.work.displacement.resize(n, 0.0);
         let w = &mut self.work;
         let inp = StepInput {
-            mobility: self.mobility,
+            mobility: &self.mobility,
+            self_propulsion: &self.self_propulsion,
+            clone: &self.cells.clone,
+            alive: &self.cells.alive,
+            polarity: &self.cells.polarity,
             domain: &self.domain,
             dt: self.config.dt,
             axis: &w.axis,
@@ -325,20 +352,22 @@ impl Simulation {
             &mut self.cells.separation,
             &mut w.displacement,
         );
+        integrate::diffuse_polarity(&self.rotational_diffusion, self.config.dt, self.seed, self.step, &mut self.cells);
         self.check_displacements()?;
         // the largest per-cell bound of this step's node displacements (NaN propagates)
         let moved = self.work.displacement.iter().fold(0.0, |m: f64, &x| if x > m || x.is_nan() { x } else { m });
         self.work.neighbors.note_moved(moved);
+        let draws =
+            Draws { config: &self.config, params: &self.clone_params, competing: &self.competing, seed: self.seed };
         let changed = if self.config.model.lifecycle {
             let t_next = self.time_at(self.step + 1);
-            let draws = Draws { config: &self.config, seed: self.seed };
             lifecycle::end_of_step(&mut self.cells, &self.work.backbone, draws, &self.domain, &mut self.next_id, t_next)
         } else {
             None
         };
         if self.config.init.protocol == InitProtocol::Relabel && self.time() < 0.0 && self.time_at(self.step + 1) >= 0.0
         {
-            lifecycle::relabel_all(&mut self.cells, Draws { config: &self.config, seed: self.seed });
+            lifecycle::relabel_all(&mut self.cells, draws);
         }
         self.step += 1;
         if let Some(source) = changed {

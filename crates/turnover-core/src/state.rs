@@ -28,6 +28,8 @@ pub struct Cells {
     pub death_time: Vec<f64>,
     /// Time at which the cell will die (an exponential lifetime drawn at birth).
     pub scheduled_death: Vec<f64>,
+    /// theta_i, direction of self-propulsion w.r.t. the x axis (docs/model.md, Motility).
+    pub polarity: Vec<f64>,
 }
 
 /// One cell, for building and appending.
@@ -44,6 +46,7 @@ pub struct Cell {
     pub alive: bool,
     pub death_time: f64,
     pub scheduled_death: f64,
+    pub polarity: f64,
 }
 
 impl Cells {
@@ -67,6 +70,7 @@ impl Cells {
         self.alive.push(c.alive);
         self.death_time.push(c.death_time);
         self.scheduled_death.push(c.scheduled_death);
+        self.polarity.push(c.polarity);
     }
 
     pub fn get(&self, i: usize) -> Cell {
@@ -82,6 +86,7 @@ impl Cells {
             alive: self.alive[i],
             death_time: self.death_time[i],
             scheduled_death: self.scheduled_death[i],
+            polarity: self.polarity[i],
         }
     }
 
@@ -97,6 +102,7 @@ impl Cells {
         self.alive[i] = c.alive;
         self.death_time[i] = c.death_time;
         self.scheduled_death[i] = c.scheduled_death;
+        self.polarity[i] = c.polarity;
     }
 
     /// Keep the cells for which `keep[i]` is true, preserving their order.
@@ -116,6 +122,7 @@ impl Cells {
         filter(&mut self.alive, keep);
         filter(&mut self.death_time, keep);
         filter(&mut self.scheduled_death, keep);
+        filter(&mut self.polarity, keep);
     }
 
     /// Unit vector e_i along the backbone; exactly (+-1, 0) in 1D.

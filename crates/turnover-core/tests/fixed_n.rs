@@ -26,7 +26,7 @@ fn angular_velocity_under_a_known_torque_for_both_rotational_mobilities() {
     ] {
         let p = ModelParams { disk_rotational_drag: drag, mobility_scale: mu0, ..ModelParams::default() };
         let m = Mobility::new(&p);
-        let (v, omega, vb) = velocities(&m, [1.0, 0.0], b, [0.0, 1.5], [0.0, -1.5], 0.0, false);
+        let (v, omega, vb) = velocities(&m, [1.0, 0.0], b, [0.0, 1.5], [0.0, -1.5], 0.0, [0.0, 0.0], false);
         assert!((omega - expected).abs() < 1e-14 * expected, "drag {drag}, mu0 {mu0}: {omega} vs {expected}");
         assert!((m.rotation(b) * torque - expected).abs() < 1e-14 * expected);
         assert_eq!((v, vb), ([0.0, 0.0], 0.0), "a pure torque neither moves nor stretches the cell");

@@ -116,6 +116,25 @@ fn corrupted_checkpoints_are_refused_with_reasons() {
     assert!(checkpoint::decode(&good).is_ok());
 }
 
+/// A checkpoint of schema version 1 (written by the engine before the polarity existed, by
+/// this config and seed at step 2500) still loads, and holds the very cells this engine
+/// computes for that step; only the polarity is new.
+#[test]
+fn a_version_1_checkpoint_loads_with_the_same_cells() {
+    let text = "dt = 0.002\n[geometry]\nkind = \"periodic-2d\"\nsize = [8.0, 8.0]\n[[clones]]\nname = \"A\"\n\
+                degradation_factor = 2.0\n[[clones]]\nname = \"B\"\ndegradation_factor = -2.0\n[run]\n\
+                equilibration_time = 10.0\n";
+    let mut fresh = Simulation::new(turnover_core::Config::from_toml(text, "v1").unwrap(), 11).unwrap();
+    fresh.advance(2500).unwrap();
+    let old = checkpoint::decode(include_bytes!("data/checkpoint-v1.ckpt")).expect("version 1 is read");
+    assert_eq!(old.step_count(), 2500);
+    assert_eq!(old.time(), fresh.time());
+    assert_same_cells(old.cells(), fresh.cells());
+    // daughters inherit the polarity; a version-1 cell gets the fill's draw for its id instead
+    assert!(old.cells().polarity.iter().all(|t| (-std::f64::consts::PI..std::f64::consts::PI).contains(t)));
+    assert!(old.cells().len() > 6, "divisions happened");
+}
+
 /// docs/model.md, Division: across a division the force on a neighbour's node and the sister-sister force equal
 /// the values before it (to O(dt)); with node weight w = 1 the neighbour's force would double.
 #[test]

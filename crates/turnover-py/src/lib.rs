@@ -146,6 +146,15 @@ fn parse_config_toml<'py>(py: Python<'py>, text: &str, source: &str) -> PyResult
     from_toml(py, &cfg.to_value())
 }
 
+/// The resolved cell parameters of each clone (its own values, `[model]`'s otherwise), in the
+/// order of `clones`.
+#[pyfunction]
+fn clone_parameters<'py>(py: Python<'py>, data: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    let params = parse_config(data)?.clone_params();
+    let value = toml::Value::try_from(&params).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    from_toml(py, &value)
+}
+
 #[pyfunction]
 fn config_to_toml(data: &Bound<'_, PyAny>) -> PyResult<String> {
     Ok(parse_config(data)?.to_toml())
@@ -348,6 +357,9 @@ impl Engine {
         let growth: Vec<f64> = column(cells, "growth_progress", n)?;
         let alive: Vec<bool> = column(cells, "alive", n)?;
         let death: Vec<f64> = column(cells, "death_time", n)?;
+        // omitted: NaN, which the engine replaces by a uniform random polarity
+        let polarity: Vec<f64> =
+            if cells.contains("polarity")? { column(cells, "polarity", n)? } else { vec![f64::NAN; center.nrows()] };
         let mut list = Vec::with_capacity(center.nrows());
         for k in 0..center.nrows() {
             if id[k] < 0 {
@@ -368,6 +380,7 @@ impl Engine {
                 alive: alive[k],
                 death_time: death[k],
                 scheduled_death: 0.0,
+                polarity: polarity[k],
             });
         }
         guarded(|| {
@@ -451,6 +464,7 @@ impl Engine {
         d.set_item("growth_progress", c.growth_progress.clone().into_pyarray(py))?;
         d.set_item("death_time", c.death_time.clone().into_pyarray(py))?;
         d.set_item("alive", Array1::from(c.alive.clone()).into_pyarray(py))?;
+        d.set_item("polarity", c.polarity.clone().into_pyarray(py))?;
         let nodes: Vec<[[f64; 2]; 2]> = (0..n).map(|i| c.nodes_of(i, one_d)).collect();
         d.set_item("nodes", Array3::from_shape_fn((n, 2, 2), |(i, k, a)| nodes[i][k][a]).into_pyarray(py))?;
         Ok(d)
@@ -490,6 +504,9 @@ impl Engine {
         d.set_item("virial_backbone", tensor(o.virial_backbone).into_pyarray(py))?;
         d.set_item("virial_wall", tensor(o.virial_wall).into_pyarray(py))?;
         d.set_item("wall_force", o.wall_force)?;
+        d.set_item("speed", o.speed.into_pyarray(py))?;
+        let polarity = Array2::from_shape_fn((n_clones, 2), |(k, a)| o.polarity[k][a]);
+        d.set_item("polarity", polarity.into_pyarray(py))?;
         let contacts = Array2::from_shape_vec((n_clones, n_clones), as_i64(o.contacts)).expect("n_clones^2");
         d.set_item("contacts", contacts.into_pyarray(py))?;
         if let Some(a) = o.annuli {
@@ -520,6 +537,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resolve_config, m)?)?;
     m.add_function(wrap_pyfunction!(parse_config_toml, m)?)?;
     m.add_function(wrap_pyfunction!(config_to_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(clone_parameters, m)?)?;
     m.add_function(wrap_pyfunction!(degradation_scale, m)?)?;
     m.add_function(wrap_pyfunction!(degradation_rate, m)?)?;
     m.add_function(wrap_pyfunction!(growth_regulation, m)?)?;

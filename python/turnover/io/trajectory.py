@@ -105,6 +105,7 @@ def make_frame(state: State, degradation_scales: np.ndarray, config: Config, ste
         "cells/growth_progress": state.growth_progress.astype(np.float64),
         "cells/alive": state.alive.astype(np.uint8),
         "cells/death_time": state.death_time.astype(np.float64),
+        "cells/polarity": state.polarity.astype(np.float64),
         "cells/nodes": state.nodes.reshape(n, 4).astype(np.float64),
     }
     return frame
@@ -216,5 +217,7 @@ def read_frame(path: str | os.PathLike[str], index: int) -> State:
         growth_progress=log["cells/growth_progress"],
         alive=log["cells/alive"].astype(bool),
         death_time=log["cells/death_time"],
+        # frames written before the polarity existed: None, a random one at from_state
+        polarity=log.get("cells/polarity"),
         nodes=log["cells/nodes"].reshape(n, 2, 2),
     )

@@ -22,8 +22,7 @@ pub fn config(kind: GeometryKind, size: f64, clones: &[f64]) -> Config {
         GeometryKind::Periodic2d => Geometry::Periodic2d { size: [size, size] },
         GeometryKind::Disk => Geometry::Disk { radius: size },
     };
-    let clones =
-        clones.iter().enumerate().map(|(k, &e)| CloneSpec { name: format!("c{k}"), degradation_factor: e }).collect();
+    let clones = clones.iter().enumerate().map(|(k, &e)| CloneSpec::new(format!("c{k}"), e)).collect();
     // the tests count steps at the reference's dt = 1e-3 (the default is 2e-3, decision 0012)
     Config { geometry, clones, dt: 1e-3, ..Config::default() }
 }
@@ -41,6 +40,7 @@ pub fn cell(id: u64, center: Vec2, angle: f64, separation: f64, g: f64) -> Cell 
         alive: true,
         death_time: f64::NAN,
         scheduled_death: 0.0,
+        polarity: 0.0,
     }
 }
 
