@@ -31,9 +31,9 @@ class State:
 
     Arrays have one row per cell, n = len(state); `nodes` is [cell, P/N, xy].
     Optional when built by hand: `id` (default 0..n-1), `parent` (-1: none), `death_time`
-    (NaN: alive), `alive` (True), `polarity` (NaN: drawn at random), and `nodes`, derived from the centre, angle and separation as
-    x_P = c + (b/2) e, x_N = c - (b/2) e with e = (cos phi, sin phi) (model reference, Cell
-    state).
+    (NaN: alive), `alive` (True), `polarity` (NaN: drawn at random), and `nodes`, derived
+    from the centre, angle and separation as x_P = c + (b/2) e, x_N = c - (b/2) e with
+    e = (cos phi, sin phi) (docs/model.md, Cell state).
     `Simulation.from_state` uses centre, angle and separation; `nodes` is for reading.
     """
 
