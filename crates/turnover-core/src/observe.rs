@@ -159,7 +159,7 @@ pub fn collect(inp: &ObserveInput) -> Observation {
                 add_outer(&mut o.virial_wall, x, x, -magnitude / rho);
             }
         }
-        o.annuli = Some(annuli(inp, inp.config.observe.annulus_radius.unwrap_or(radius), &share));
+        o.annuli = Some(annuli(inp, radius, &share));
     }
     o
 }
@@ -177,8 +177,10 @@ pub fn annulus_edges(radius: f64, n: usize) -> Vec<f64> {
     (0..=n).map(|k| radius * (k as f64 / n as f64).sqrt()).collect()
 }
 
-/// Area weights of cell i in each annulus (the last one open-ended); they sum to 1.
-pub fn area_weights(p: Vec2, n: Vec2, node_radius: f64, edges: &[f64], out: &mut [f64]) {
+/// Area weights of cell i in each annulus; they sum to 1 when the last annulus is open-ended
+/// (the wall's annuli: cell parts pressed past R_c count in the last), and to the share of the
+/// cell within the last edge otherwise (annuli of a colony inside passive tissue, `observe.annulus_radius`).
+pub fn area_weights(p: Vec2, n: Vec2, node_radius: f64, edges: &[f64], open_ended: bool, out: &mut [f64]) {
     let b = ((p[0] - n[0]).powi(2) + (p[1] - n[1]).powi(2)).sqrt();
     let full = cell_area(node_radius, b);
     let dist = |x: Vec2| (x[0] * x[0] + x[1] * x[1]).sqrt();
@@ -195,16 +197,19 @@ pub fn area_weights(p: Vec2, n: Vec2, node_radius: f64, edges: &[f64], out: &mut
     let count = out.len();
     let mut below = 0.0;
     for (k, w) in out.iter_mut().enumerate() {
-        let upto = if k + 1 == count { full } else { within(edges[k + 1]) };
+        let upto = if k + 1 == count && open_ended { full } else { within(edges[k + 1]) };
         *w = (upto - below) / full;
         below = upto;
     }
 }
 
-fn annuli(inp: &ObserveInput, radius: f64, share: &[f64]) -> Annuli {
+/// The annuli of the wall (radius R_c), or of `observe.annulus_radius` when given.
+fn annuli(inp: &ObserveInput, wall: f64, share: &[f64]) -> Annuli {
     let n_a = inp.config.observe.annulus_count;
     let n_clones = inp.config.clones.len();
     let c = inp.cells;
+    let radius = inp.config.observe.annulus_radius.unwrap_or(wall);
+    let open_ended = inp.config.observe.annulus_radius.is_none();
     let edges = annulus_edges(radius, n_a);
     let mut out = Annuli {
         edges: edges.clone(),
@@ -217,7 +222,7 @@ fn annuli(inp: &ObserveInput, radius: f64, share: &[f64]) -> Annuli {
     };
     let mut w = vec![0.0; n_a];
     for i in 0..c.len() {
-        area_weights(inp.nodes[2 * i], inp.nodes[2 * i + 1], inp.config.model.node_radius, &edges, &mut w);
+        area_weights(inp.nodes[2 * i], inp.nodes[2 * i + 1], inp.config.model.node_radius, &edges, open_ended, &mut w);
         let center = c.center[i];
         let rho = (center[0] * center[0] + center[1] * center[1]).sqrt();
         let e = inp.axis[i];
@@ -267,12 +272,17 @@ mod tests {
         let edges = annulus_edges(25.0, 10);
         let mut w = vec![0.0; 10];
         // a cell straddling the edge r_9 = 23.717, partly past the wall
-        area_weights([23.6, 0.0], [24.9, 0.4], 0.5, &edges, &mut w);
+        area_weights([23.6, 0.0], [24.9, 0.4], 0.5, &edges, true, &mut w);
         assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
         assert!(w[8] > 0.0 && w[9] > w[8]);
         assert!(w[..8].iter().all(|&x| x == 0.0));
         // a round cell deep inside annulus 0
-        area_weights([1.0, 1.0], [1.0, 1.0], 0.5, &edges, &mut w);
+        area_weights([1.0, 1.0], [1.0, 1.0], 0.5, &edges, true, &mut w);
         assert_eq!(w[0], 1.0);
+        // closed at the last edge: a cell wholly outside counts nowhere, one across it in part
+        area_weights([26.0, 0.0], [26.5, 0.0], 0.5, &edges, false, &mut w);
+        assert!(w.iter().all(|&x| x == 0.0));
+        area_weights([24.8, 0.0], [25.2, 0.0], 0.5, &edges, false, &mut w);
+        assert!(w[9] > 0.3 && w[9] < 0.7, "about half inside: {}", w[9]);
     }
 }
