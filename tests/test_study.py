@@ -174,7 +174,16 @@ BAD = [
     ("realisations = 2\n", 'realisations = 2\nscale = "huge"\n', "study.scale = 'huge'"),
     ("realisations = 2\n", 'realisations = 2\nscale = "quick"\n', "no [scale.quick] table"),
     ("realisations = 2\n", "realisations = 2\nneutral = 1\n", "study.neutral = 1: allowed true"),
-    ("[run]\n", "[[clones]]\nname = 'X'\ndegradation_factor = 1.0\n[run]\n", "clones: set by"),
+    (
+        "[run]\n",
+        "[[clones]]\nname = 'X'\ndegradation_factor = 1.0\n[run]\n",
+        "clones.X (state point H=20,L=0): an extra clone of a study must be passive",
+    ),
+    (
+        "[run]\n",
+        "[[clones]]\nname = 'H'\ndegradation_factor = 1.0\n[run]\n",
+        "clones.H.degradation_factor: the E of the study's clone H is set by study.pairs",
+    ),
     ("[run]\n", "[run]\nseed = 3\n", "run.seed: derived for every realisation"),
     ("[run]\n", "[scale.medium]\n[run]\n", "[scale.medium]: unknown scale"),
     ("size = [6.0, 6.0]", "size = [2.0, 2.0]", "base config (state point H=20,L=0): "),
@@ -187,7 +196,8 @@ BAD = [
     ),
     ("[run]\n", "[sweep]\nmodel.growth_rate = 0.1\n[run]\n", "allowed a non-empty list"),
     ("[run]\n", "[sweep]\nrun.seed = [1, 2]\n[run]\n", "sweep.run.seed: seeds are derived"),
-    ("[run]\n", "[sweep]\nclones.0.name = ['a']\n[run]\n", "sweep.clones.0.name: the clones"),
+    ("[run]\n", "[sweep]\nclones.0.name = ['a']\n[run]\n", "sweep.clones.0.name: name the clone"),
+    ("[run]\n", "[sweep]\nclones.H.name = ['a']\n[run]\n", "sweep.clones.H.name: the names"),
     ("[run]\n", "[sweep]\nmodel.nonsense = [1]\n[run]\n", "nonsense"),
     ("dt = 0.001", "dt = 0.001\n[study", "not valid TOML"),
 ]

@@ -99,7 +99,9 @@ class Config:
         """A new validated Config with values set by dotted path.
 
         ``cfg.with_values({"model.growth_rate": 0.2, "geometry.size": [20.0, 20.0],
-        "clones.0.degradation_factor": 5.0})``; an integer segment indexes a list.
+        "clones.0.degradation_factor": 5.0, "clones.H.death_rate": 0.02})``; an integer
+        segment indexes a list, and a clone is named by its index or its name (an unknown
+        name raises ConfigError naming the clones).
         """
         data = self.to_dict()
         for dotted, value in values.items():
@@ -127,6 +129,17 @@ class Config:
         growth_rate_noise, death_rate, degradation_time, mobility_scale, self_propulsion,
         rotational_diffusion."""
         return _core.clone_parameters(self._data)
+
+    def competing_clones(self) -> list[str]:
+        """The names of the competing clones, in the order of ``clones``: every clone but the
+        passive ones, whose resolved growth_rate and death_rate are both 0 (docs/model.md,
+        Cell types; the engine's `CellParams::is_passive`). Population fractions such as the
+        fitness N_H / N^t are taken over these."""
+        return [
+            clone["name"]
+            for clone, params in zip(self._data["clones"], self.clone_parameters(), strict=True)
+            if not (params["growth_rate"] == 0.0 and params["death_rate"] == 0.0)
+        ]
 
     def clone_index(self, name: str) -> int:
         """The index of the clone called `name`; ConfigError naming the clones if none is."""
@@ -232,7 +245,9 @@ def _config_from_dict(data: dict[str, Any]) -> Config:
 
 
 def _set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
-    """Set ``data[a][b]... = value`` for the path "a.b..."; missing tables are created."""
+    """Set ``data[a][b]... = value`` for the path "a.b..."; missing tables are created. In a
+    list an integer segment is an index and, in a list of named tables (the clones), a name
+    picks the table of that name: ``clones.H.death_rate``."""
     keys = dotted.split(".")
     if not all(keys):
         raise ConfigError(f"{dotted!r}: not a dotted path such as 'model.growth_rate'")
@@ -241,13 +256,7 @@ def _set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
         last = depth == len(keys) - 1
         where = ".".join(keys[: depth + 1])
         if isinstance(node, list):
-            try:
-                index = int(key)
-                node[index]  # bounds check
-            except (ValueError, IndexError):
-                raise ConfigError(
-                    f"{where}: no list entry {key!r} (the list has {len(node)} entries)"
-                ) from None
+            index = _list_index(node, key, where, dotted)
             if last:
                 node[index] = value
             else:
@@ -260,3 +269,28 @@ def _set_path(data: dict[str, Any], dotted: str, value: Any) -> None:
         else:
             parent = ".".join(keys[:depth])
             raise ConfigError(f"{dotted}: {parent} is a value, not a table or list")
+
+
+def _list_index(entries: list[Any], key: str, where: str, dotted: str) -> int:
+    """The index in `entries` named by the path segment `key` (the path up to it is `where`,
+    the whole path `dotted`): an integer, or the name of a table in a list of named tables
+    (``clones.H``)."""
+    names = [e["name"] for e in entries if isinstance(e, dict) and "name" in e]
+    try:
+        index = int(key)
+    except ValueError:
+        if key in names:
+            return names.index(key)
+        if names:
+            what = (
+                ("clone", "clones")
+                if where.rpartition(".")[0] == "clones"
+                else ("entry", "entries")
+            )
+            raise ConfigError(
+                f"{dotted}: no {what[0]} named {key!r}; the {what[1]} are {', '.join(names)}"
+            ) from None
+        index = len(entries)  # not an index: the error below
+    if not -len(entries) <= index < len(entries):
+        raise ConfigError(f"{where}: no list entry {key!r} (the list has {len(entries)} entries)")
+    return index

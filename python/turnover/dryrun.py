@@ -96,6 +96,9 @@ def calibrate(
             "threads": 1,
             "run.equilibration_time": 0.0,
             "run.final_time": 1e6,
+            # a fill by region (e.g. a passive ring) is made for the full-size domain: the
+            # small system has the plain fill, whose cells grow to the same crowding
+            **({"init.regions": []} if "regions" in config.init else {}),
         }
     )
     sim = Simulation(small, seed=1)

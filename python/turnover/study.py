@@ -9,7 +9,10 @@ with one message (field, value, what is allowed) before a single run starts.
 A state point is a pair (clones H and L, H the clone with the higher E, i.e. the higher active
 density rho_h) or a homeostasis run (one clone, named A), times one value of each sweep axis. Its
 label is canonical, e.g. ``H=20,L=0`` or ``E=-inf,model.growth_rate=0.05``, and names its
-directory. The seed of realisation r of a state point is
+directory. ``[[clones]]`` tables named H, L or A give those clones their own cell parameters,
+a table of another name adds a passive clone to every state point, and a sweep axis or
+``--set`` names a clone's parameter by the clone's name (``clones.H.death_rate``).
+The seed of realisation r of a state point is
 
     seed = int.from_bytes(sha256(f"turnover-study-seed-v1\\n{study_seed}\\n{label}\\n{r}")[:8],
                           "big") >> 1
@@ -35,7 +38,7 @@ from typing import Any, Literal
 
 from turnover._core import ConfigError
 from turnover._files import read_text
-from turnover.config import Config, _set_path
+from turnover.config import Config, _list_index, _set_path
 from turnover.io.study_dir import StudyError, label_value, run_path
 
 if sys.version_info >= (3, 11):
@@ -269,9 +272,15 @@ def _build(
     if chosen not in SCALES:
         raise fail(f"study.scale = {chosen!r}: allowed {' or '.join(map(repr, SCALES))}")
     document = _apply_scale(document, chosen, fail)
+    clone_values: dict[str, Any] = {}
     for dotted, value in (overrides or {}).items():
         if dotted.split(".")[0] == "scale":
             raise fail(f"{dotted}: the scale is chosen with --scale, not --set")
+        if dotted.split(".")[0] == "clones":
+            # a clone's value is set in each state point's config, where its clones exist
+            _check_clone_path(dotted, "--set ", fail)
+            clone_values[dotted] = value
+            continue
         try:
             _set_path(document, dotted, copy.deepcopy(value))
         except ConfigError as e:
@@ -307,6 +316,7 @@ def _build(
     homeostasis_realisations = _count(study, "homeostasis_realisations", fail, required=False)
 
     base = _base_config(document, fail)
+    own, extra = _clone_tables(base.pop("clones", None), fail)
     axes = _axes(document.get("sweep", {}), fail)
 
     points: list[StatePoint] = []
@@ -319,8 +329,9 @@ def _build(
         names = PAIR_CLONES if kind == "competition" else (HOMEOSTASIS_CLONE,)
         data = copy.deepcopy(base)
         data["clones"] = [
-            {"name": n, "degradation_factor": e} for n, e in zip(names, es, strict=True)
-        ]
+            {**own.get(n, {}), "name": n, "degradation_factor": e}
+            for n, e in zip(names, es, strict=True)
+        ] + copy.deepcopy(extra)
         head = (
             f"H={label_value(es[0])},L={label_value(es[1])}"
             if kind == "competition"
@@ -328,6 +339,8 @@ def _build(
         )
         try:
             config = Config(**data)
+            if clone_values:
+                config = config.with_values(clone_values)
         except ConfigError as e:
             raise fail(f"base config (state point {head}): {e}") from None
         for combo in itertools.product(*(values for _, values in axes)):
@@ -337,6 +350,10 @@ def _build(
             except ConfigError as e:
                 shown = ", ".join(f"sweep.{k} = {v!r}" for k, v in values.items())
                 raise fail(f"{shown}: {e}") from None
+            where = f"state point {head}" + "".join(
+                f", sweep.{k} = {v!r}" for k, v in values.items()
+            )
+            _check_competing(point_config, names, where, fail)
             resolved = tuple((path, _get_path(point_config.to_dict(), path)) for path in values)
             label = head + "".join(f",{path}={label_value(v, path, fail)}" for path, v in resolved)
             points.append(StatePoint(label, kind, es, resolved, point_config, count))
@@ -464,11 +481,6 @@ def _count(study: dict[str, Any], key: str, fail: Any, *, required: bool) -> int
 
 def _base_config(document: dict[str, Any], fail: Any) -> dict[str, Any]:
     base = {k: v for k, v in document.items() if k not in STUDY_TABLES}
-    if "clones" in base:
-        raise fail(
-            "clones: set by the study (study.degradation_factors and study.pairs), not by "
-            "[[clones]]; remove the [[clones]] tables"
-        )
     run = base.get("run", {})
     if isinstance(run, dict) and "seed" in run:
         raise fail(
@@ -476,6 +488,83 @@ def _base_config(document: dict[str, Any], fail: Any) -> dict[str, Any]:
             "remove it and set study.seed"
         )
     return base
+
+
+def _clone_tables(tables: Any, fail: Any) -> tuple[dict[str, dict[str, Any]], list[dict[str, Any]]]:
+    """The study file's ``[[clones]]`` tables: (values of the study's own clones by name, the
+    extra clones). A table named H, L (the clones of a pair) or A (the clone of a homeostasis
+    run) gives that clone its own cell parameters (its E comes from the study); any other
+    table is an extra clone, with its own E, added to every state point after the study's
+    clones. An extra clone must be passive (growth_rate = 0 and death_rate = 0, e.g. a tissue
+    that confines the colony; docs/model.md, Cell types), which `_check_competing` checks."""
+    if tables is None:
+        return {}, []
+    if not isinstance(tables, list) or not all(isinstance(t, dict) for t in tables):
+        raise fail(f"clones = {tables!r}: allowed [[clones]] tables")
+    own: dict[str, dict[str, Any]] = {}
+    extra: list[dict[str, Any]] = []
+    seen: set[str] = set()
+    for k, table in enumerate(tables):
+        name = table.get("name")
+        if not isinstance(name, str) or not name:
+            raise fail(f"clones[{k}].name = {name!r}: required, a non-empty string")
+        if name in seen:
+            raise fail(f"clones: the name {name!r} appears twice")
+        seen.add(name)
+        if name in (*PAIR_CLONES, HOMEOSTASIS_CLONE):
+            if "degradation_factor" in table:
+                raise fail(
+                    f"clones.{name}.degradation_factor: the E of the study's clone {name} is set "
+                    "by study.pairs and study.degradation_factors; remove it (the table may "
+                    "give the clone's other cell parameters)"
+                )
+            own[name] = {key: value for key, value in table.items() if key != "name"}
+        else:
+            extra.append(copy.deepcopy(table))
+    return own, extra
+
+
+def _check_competing(config: Config, names: tuple[str, ...], where: str, fail: Any) -> None:
+    """The study's own clones (H and L, or A) compete and every extra clone is passive: the
+    fitness of a pair is taken over its two clones (docs/sweeps.md, Extra clones)."""
+    competing = set(config.competing_clones())
+    for name in names:
+        if name not in competing:
+            raise fail(
+                f"clones.{name} ({where}): is passive (growth_rate = 0 and death_rate = 0); "
+                "the study's own clones must compete"
+            )
+    extra = [c["name"] for c in config.clones[len(names) :] if c["name"] in competing]
+    if extra:
+        params = config.clone_parameters()[config.clone_index(extra[0])]
+        raise fail(
+            f"clones.{extra[0]} ({where}): an extra clone of a study must be passive "
+            f"(growth_rate = 0 and death_rate = 0), it has growth_rate = {params['growth_rate']:g} "
+            f"and death_rate = {params['death_rate']:g}; the competing clones are the study's "
+            f"({', '.join(names)})"
+        )
+
+
+def _check_clone_path(path: str, where: str, fail: Any) -> None:
+    """A clone's value to sweep or set: ``clones.<name>.<key>``, the clone by name, and not
+    the name or the E of the study's own clones (set by the study)."""
+    parts = path.split(".")
+    if len(parts) != 3 or not all(parts):
+        raise fail(
+            f"{where}{path}: allowed clones.<name>.<key>, a clone by its name, e.g. "
+            "clones.H.death_rate"
+        )
+    _, name, key = parts
+    if name.lstrip("-").isdigit():
+        raise fail(
+            f"{where}{path}: name the clone (clones.H.{key}, clones.L.{key}, clones.A.{key} or an "
+            "extra clone's name), not its index"
+        )
+    if key == "name" or (key == "degradation_factor" and name in (*PAIR_CLONES, HOMEOSTASIS_CLONE)):
+        raise fail(
+            f"{where}{path}: the {'names' if key == 'name' else 'E'} of the study's clones are "
+            "set by the study (study.pairs, study.degradation_factors)"
+        )
 
 
 def _axes(sweep: Any, fail: Any) -> list[tuple[str, list[Any]]]:
@@ -486,7 +575,7 @@ def _axes(sweep: Any, fail: Any) -> list[tuple[str, list[Any]]]:
     for path, values in _leaves(sweep):
         head = path.split(".")[0]
         if head == "clones":
-            raise fail(f"sweep.{path}: the clones are set by the study's pairs, not swept")
+            _check_clone_path(path, "sweep.", fail)
         if path == "run.seed":
             raise fail("sweep.run.seed: seeds are derived from study.seed, not swept")
         if head in STUDY_TABLES:
@@ -510,7 +599,7 @@ def _leaves(table: dict[str, Any], prefix: str = "") -> Iterator[tuple[str, Any]
 
 def _get_path(data: Any, dotted: str) -> Any:
     for key in dotted.split("."):
-        data = data[int(key)] if isinstance(data, list) else data[key]
+        data = data[_list_index(data, key, key, dotted)] if isinstance(data, list) else data[key]
     return data
 
 

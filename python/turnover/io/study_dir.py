@@ -219,8 +219,10 @@ def new_index(study: Any) -> dict[str, Any]:
         {
             "label": p.label,
             "kind": p.kind,
-            "clones": list(p.clone_names),
-            "degradation_factors": list(p.degradation_factors),
+            # every clone of the runs, the study's own first (H and L, or A), then any
+            # extra (passive) clone: the clone dimension of their observables
+            "clones": [c["name"] for c in p.config.clones],
+            "degradation_factors": [float(c["degradation_factor"]) for c in p.config.clones],
             "axes": dict(p.axes),
             "realisations": p.realisations,
             "config": p.config.to_toml(),
