@@ -6,12 +6,14 @@ PID reference docs/pid.md).
 
 * `theory`: the model's closed-form predictions, S(E, g), k_deg(E), the active fraction and
   density, time in generations; their model parameters come from a `turnover.Config` (the one
-  stored with a dataset: `stored_config`, `point_config`) or the engine's defaults.
+  stored with a dataset: `stored_config`, `point_config`; a clone's own values with
+  ``clone=``) or the engine's defaults.
 * `discretize`: binning with the conventions of InformationMeasures.jl.
 * `pid`: partial information decomposition (Williams-Beer I_min), from samples or a table.
 * `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
 * `homeostasis`: block averages, plateau detection, homeostatic rho_h and P_h with errors.
-* `competition`: ensemble fitness over time, final fitness, competition matrix, quadrants.
+* `competition`: ensemble fitness over time, final fitness, competition matrix, quadrants;
+  population shares over the competing clones (`competing_clones`, `competing_share`).
 * `ensemble`: ensemble mean and error, time averages of runs.
 * `tables`: per-E homeostatic values and per-pair fitness with the predictor differences.
 * `confinement`: radial profiles over the annuli, wall and bulk series, radial fitness.
@@ -20,6 +22,7 @@ PID reference docs/pid.md).
 
 from turnover.analysis.competition import (
     coarsening_series,
+    competing_share,
     competition_matrix,
     final_fitness,
     fitness_series,
@@ -38,6 +41,7 @@ from turnover.analysis.discretize import bayesian_blocks_edges, discretize
 from turnover.analysis.ensemble import ensemble, time_average
 from turnover.analysis.homeostasis import (
     block_average,
+    competing_clones,
     homeostatic_values,
     plateau_start,
     stored_config,
@@ -78,6 +82,8 @@ __all__ = [
     "bayesian_blocks_edges",
     "block_average",
     "coarsening_series",
+    "competing_clones",
+    "competing_share",
     "competition_matrix",
     "degradation_rate",
     "degradation_scale",

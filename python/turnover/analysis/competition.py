@@ -1,8 +1,10 @@
 """Competition between two clones: fitness over time, the competition matrix, predictor quadrants.
 
 The fitness of clone H in a pair is N_H / N^t, the `fitness` variable of ``observables.nc``
-(docs/output.md; dimensionless). A study (``turnover.load_study``, docs/sweeps.md) adds the
-dimensions ``point`` (one per pair, coordinates ``E_H`` and ``E_L``) and ``realisation``.
+(docs/output.md; dimensionless), with N^t summed over the competing clones: a passive clone
+(growth_rate = 0 and death_rate = 0, e.g. a tissue that confines the colony; docs/model.md, Cell
+types) is no part of it (`competing_share`). A study (``turnover.load_study``, docs/sweeps.md)
+adds the dimensions ``point`` (one per pair, coordinates ``E_H`` and ``E_L``) and ``realisation``.
 
 * `fitness_series`: the ensemble mean and standard error of N_H / N^t over time (paper Fig. 2b).
 * `final_fitness`: the same at the final time t_f.
@@ -22,9 +24,11 @@ import xarray as xr
 from numpy.typing import ArrayLike
 
 from turnover.analysis.ensemble import ensemble
+from turnover.analysis.homeostasis import competing_clones
 
 __all__ = [
     "coarsening_series",
+    "competing_share",
     "competition_matrix",
     "final_fitness",
     "fitness_series",
@@ -32,8 +36,34 @@ __all__ = [
 ]
 
 
+def competing_share(ds: xr.Dataset, prefix: str = "") -> xr.DataArray:
+    r"""Each clone's share of the cells of the competing clones, N_clone / N^t with N^t summed
+    over the competing clones only (`competing_clones`; a passive clone, docs/model.md, Cell
+    types, is left out of N^t, and its own share is NaN).
+
+    `prefix` picks the variable: ``""`` the whole domain (``count_total``, the stored
+    ``fitness``), ``"annulus_"`` or ``"region_"`` the disk's local fitness (``annulus_total``,
+    ``region_total``). Without a passive clone this is the stored ``<prefix>fitness``
+    itself (docs/output.md); with one it is computed from the totals, NaN where N^t = 0.
+
+    Returns:
+        A DataArray (dimensionless) with the dims of ``<prefix>fitness``.
+    """
+    stored = ds[f"{prefix}fitness"]
+    if "clone" not in ds.coords:
+        return stored
+    competing = competing_clones(ds)
+    if len(competing) == ds.sizes["clone"]:
+        return stored
+    total = ds[f"{prefix}total" if prefix else "count_total"]
+    n_t = total.sel(clone=competing).sum("clone")
+    share = total / n_t.where(n_t > 0)
+    share = share.where(share["clone"].isin(competing))
+    return share.rename(stored.name).assign_attrs(stored.attrs, competing=", ".join(competing))
+
+
 def _fitness(ds: xr.Dataset | xr.DataArray, clone: str) -> xr.DataArray:
-    fitness = ds["fitness"] if isinstance(ds, xr.Dataset) else ds
+    fitness = competing_share(ds) if isinstance(ds, xr.Dataset) else ds
     if "clone" in fitness.dims:
         fitness = fitness.sel(clone=clone)
     return fitness
@@ -49,7 +79,8 @@ def fitness_series(
         \langle f\rangle(t) = \frac1n\sum_{r=1}^n f_r(t), \qquad
         \sigma_{\langle f\rangle}(t) = \frac{s_f(t)}{\sqrt n},
 
-    with f_r = N_clone / N^t of realisation r (dimensionless), s_f the sample standard deviation
+    with f_r = N_clone / N^t of realisation r (dimensionless; N^t over the competing clones,
+    `competing_share`), s_f the sample standard deviation
     (ddof = 1) and n the number of realisations with a value (NaN, e.g. an unfinished run of
     ``load_study(..., incomplete=True)``, is skipped). Paper Fig. 2b (N_H / N^t over time).
 

@@ -11,8 +11,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from turnover.analysis.competition import final_fitness
+from turnover.analysis.competition import competing_share, final_fitness
 from turnover.analysis.ensemble import ensemble, time_average
+from turnover.analysis.homeostasis import competing_clones
 
 __all__ = [
     "annulus_radius",
@@ -69,7 +70,8 @@ def radial_profiles(
     Args:
         ds: a disk run or study.
         t_start: start of the time average (time unit).
-        clone: the clone of the fitness profile (skipped for a single clone: its fitness is 1).
+        clone: the clone of the fitness profile (skipped for a single competing clone: its
+            fitness is 1). Shares are over the competing clones (`competing_share`).
         dim: the ensemble dimension.
         block: samples per block for the error of a single run.
 
@@ -82,9 +84,9 @@ def radial_profiles(
     for name, var in PROFILES.items():
         values = ds[var]
         if "clone" in values.dims:
-            if ds.sizes["clone"] < 2:
+            if len(competing_clones(ds)) < 2:
                 continue
-            values = values.sel(clone=clone, drop=True)
+            values = competing_share(ds, "annulus_").sel(clone=clone, drop=True)
         stats = time_average(values, t_start, dim, block)
         out[name] = stats["mean"].assign_attrs(ds[var].attrs)
         out[f"{name}_err"] = stats["err"].assign_attrs(ds[var].attrs)
@@ -95,7 +97,8 @@ def radial_profiles(
 def region_fitness_series(ds: xr.Dataset, clone: str = "H", dim: str = "realisation") -> xr.Dataset:
     r"""Local fitness of `clone` per named region (wall, bulk, ...) over time.
 
-    The clone's share of the area-weighted cells present in the region, ensemble mean and
+    The clone's share of the area-weighted cells of the competing clones present in the
+    region (`competing_share`), ensemble mean and
     standard error over `dim` (`ensemble`), dimensionless; paper Fig. 4 (wall against bulk).
 
     Returns:
@@ -103,7 +106,7 @@ def region_fitness_series(ds: xr.Dataset, clone: str = "H", dim: str = "realisat
     """
     if "region_fitness" not in ds:
         raise ValueError("no region variables: wall and bulk need disk runs (docs/output.md)")
-    return ensemble(ds["region_fitness"].sel(clone=clone, drop=True), dim)
+    return ensemble(competing_share(ds, "region_").sel(clone=clone, drop=True), dim)
 
 
 def radial_fitness_against_all(
@@ -127,7 +130,7 @@ def radial_fitness_against_all(
     for p in np.flatnonzero(((e_h == e) | (e_l == e)) & (e_h != e_l)):
         point = study.isel(point=p)
         own = "H" if e_h[p] == e else "L"
-        fitness = point["annulus_fitness"].sel(clone=own, drop=True)
+        fitness = competing_share(point, "annulus_").sel(clone=own, drop=True)
         rows.append(final_fitness(fitness, own, time=time))
         opponents.append(float(e_l[p] if own == "H" else e_h[p]))
     if not rows:

@@ -23,7 +23,13 @@ from numpy.typing import ArrayLike
 from turnover.analysis.theory import active_fraction
 from turnover.config import Config
 
-__all__ = ["block_average", "homeostatic_values", "plateau_start", "stored_config"]
+__all__ = [
+    "block_average",
+    "competing_clones",
+    "homeostatic_values",
+    "plateau_start",
+    "stored_config",
+]
 
 
 def _block_average_last_axis(values: np.ndarray, block: int) -> tuple[np.ndarray, np.ndarray]:
@@ -179,6 +185,23 @@ def stored_config(ds: xr.Dataset) -> Config:
     return Config.from_toml_text(str(text), source="the Dataset's config attribute")
 
 
+def competing_clones(ds: xr.Dataset, config: Config | None = None) -> list[str]:
+    """The clones of `ds` (its ``clone`` coordinate) that compete: all but the passive ones
+    (growth_rate = 0 and death_rate = 0; docs/model.md, Cell types), by `config` or else the
+    config stored with `ds` (`stored_config`; for a study the first state point's, whose
+    passive clones are those of every point, docs/sweeps.md). Without either, every clone.
+
+    Population fractions (the fitness N_H / N^t, the alive fraction) are taken over these:
+    passive cells never grow, divide or die, so they are no part of the competition."""
+    names = [str(c) for c in ds["clone"].values] if "clone" in ds.coords else []
+    if config is None:
+        if not ds.attrs.get("config"):
+            return names
+        config = stored_config(ds)
+    competing = set(config.competing_clones())
+    return [n for n in names if n in competing]
+
+
 def homeostatic_values(
     ds: xr.Dataset,
     t_start: float | None = None,
@@ -199,10 +222,14 @@ def homeostatic_values(
     * ``P_h`` = mean of `backbone_force_alive_mean`, <F_int> over alive cells (force), the
       paper's homeostatic pressure P^h (Results A, Fig. 3d);
     * ``virial_pressure`` = mean of `virial_pressure` (force in 1D, force/length in 2D);
-    * ``alive_fraction`` = mean of N_alive / N_interacting (sums over clones of
-      `count_alive` and `count_interacting`; dimensionless), with
+    * ``alive_fraction`` = mean of N_alive / N_interacting (sums over the competing clones,
+      `competing_clones`, of `count_alive` and `count_interacting`; dimensionless), with
       ``alive_fraction_theory`` = 1 / (1 + k_death / k_deg(E)) (paper Eq. activedensity,
-      `turnover.analysis.active_fraction`) for the E of each clone (``clone`` dimension).
+      `turnover.analysis.active_fraction`) for the E, k_death and T_deg of each clone
+      (``clone`` dimension; a clone's own values where it has them, docs/model.md, Cell
+      types).
+
+    ``rho_h`` and the pressures are those of the whole domain, passive cells included.
 
     Each mean has a ``*_err`` standard error from `block_average` with `block` samples per
     block. When `t_start` is None it is `plateau_start` of N_total(t) over t >= `t_min` with
@@ -217,24 +244,30 @@ def homeostatic_values(
         tolerance: relative tolerance of the plateau detector.
         t_min: earliest time considered by the detector (0 excludes the equilibration, which
             uses another E; docs/model.md).
-        config: the run's config, whose model parameters (k_death, T_deg, s) give the theory
-            value; None: the config stored with `ds` (`stored_config`).
+        config: the run's config, whose model and clone parameters (k_death, T_deg, s) give
+            the theory value and the competing clones; None: the config stored with `ds`
+            (`stored_config`).
 
     Returns:
         A Dataset with the variables above and attributes ``t_start``, ``block``,
         ``n_samples`` and ``plateau_detected``.
     """
     plateau_detected = True
+    model = (
+        config if config is not None else (stored_config(ds) if ds.attrs.get("config") else None)
+    )
+    pick = {"clone": competing_clones(ds, model)} if "clone" in ds.coords else {}
     if t_start is None:
-        total = ds["count_total"].sum("clone").sel(time=slice(t_min, None))
+        total = ds["count_total"].sel(pick).sum("clone").sel(time=slice(t_min, None))
         t_start = plateau_start(total, tolerance=tolerance)
         times = total["time"].values
         if math.isnan(t_start) or np.count_nonzero(times >= t_start) < 2 * block:
             plateau_detected = False
             t_start = float(times[times.size // 2]) if times.size else t_min
     window = ds.sel(time=slice(t_start, None))
-    interacting = window["count_interacting"].sum("clone").astype(np.float64)
-    alive_fraction = window["count_alive"].sum("clone") / interacting.where(interacting > 0)
+    interacting = window["count_interacting"].sel(pick).sum("clone").astype(np.float64)
+    alive = window["count_alive"].sel(pick).sum("clone")
+    alive_fraction = alive / interacting.where(interacting > 0)
     series = {
         "rho_h": window["active_density"],
         "P_h": window["backbone_force_alive_mean"],
@@ -254,11 +287,23 @@ def homeostatic_values(
         out[f"{name}_err"] = err.assign_attrs(units=units[name])
     if "degradation_factor" in ds.coords or "degradation_factor" in ds:
         e = ds["degradation_factor"]
-        model = config if config is not None else stored_config(ds)
-        theory = active_fraction(np.asarray(e.values), config=model)
-        out["alive_fraction_theory"] = xr.DataArray(
-            np.asarray(theory, dtype=np.float64).reshape(e.shape), dims=e.dims, coords=e.coords
-        ).assign_attrs(units="1")
+        model = model if model is not None else stored_config(ds)
+        if "clone" in e.dims:
+            # each clone with its own k_death and T_deg (docs/model.md, Cell types)
+            names = [c["name"] for c in model.clones]
+            columns = []
+            for c in e["clone"].values:
+                column = e.sel(clone=[c])
+                own = str(c) if str(c) in names else None
+                fraction = active_fraction(column.values, config=model, clone=own)
+                columns.append(column.copy(data=np.asarray(fraction, dtype=np.float64)))
+            theory = xr.concat(columns, "clone")
+        else:
+            values = active_fraction(np.asarray(e.values), config=model)
+            theory = xr.DataArray(
+                np.asarray(values, dtype=np.float64).reshape(e.shape), dims=e.dims, coords=e.coords
+            )
+        out["alive_fraction_theory"] = theory.assign_attrs(units="1")
     out.attrs.update(
         t_start=float(t_start),
         block=int(block),

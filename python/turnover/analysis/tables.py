@@ -16,7 +16,7 @@ import xarray as xr
 
 from turnover.analysis.competition import final_fitness
 from turnover.analysis.ensemble import ensemble
-from turnover.analysis.homeostasis import homeostatic_values, stored_config
+from turnover.analysis.homeostasis import competing_clones, homeostatic_values, stored_config
 from turnover.config import Config
 
 __all__ = [
@@ -32,15 +32,16 @@ _VALUES = ("rho_h", "P_h", "virial_pressure", "alive_fraction")
 
 def point_config(study: xr.Dataset, point: int) -> Config:
     """The config of one state point of a study Dataset (``load_study``): the stored config
-    (`stored_config`) with the point's value of each swept model parameter (the coordinates
-    ``model.<key>``, e.g. ``model.death_rate``).
+    (`stored_config`) with the point's value of each swept model or clone parameter (the
+    coordinates ``model.<key>`` and ``clones.<name>.<key>``, e.g. ``model.death_rate``,
+    ``clones.H.death_rate``).
 
     Raises `ValueError` when the Dataset has no stored config."""
     config = stored_config(study)
     swept = {
         name: study[name].values[point].item()
         for name in study.coords
-        if str(name).startswith("model.") and study[name].dims == ("point",)
+        if str(name).startswith(("model.", "clones.")) and study[name].dims == ("point",)
     }
     return config.with_values(swept) if swept else config
 
@@ -58,7 +59,8 @@ def homeostasis_table(
     Each run gives `homeostatic_values` (time averages after the detected plateau, or after
     `t_start`; block-average errors); the realisations of one E are averaged. The error is the
     standard error over realisations when there are two or more, else the run's block error.
-    ``rho_t`` is the interacting density rho~_t = (alive + dead with S >= s) / A, averaged over
+    ``rho_t`` is the interacting density rho~_t = (alive + dead with S >= s) / A of the competing
+    clones (`competing_clones`), averaged over
     the same window, the rho~_t of the theory curve (paper Eq. activedensity). In the disk the
     same per named region: ``region_rho_h`` and ``region_P_h`` (dims E, region) from
     `region_active_density` and `region_backbone_force_alive_mean`.
@@ -92,8 +94,16 @@ def homeostasis_table(
             values = homeostatic_values(run, t_start, block, config=model, **plateau)
             window = run.sel(time=slice(values.attrs["t_start"], None))
             area = float(study["measure"].values[p])
-            rho_t = window["count_interacting"].sum("clone").mean("time") / area
+            competing = competing_clones(run, model) if "clone" in run.coords else None
+            pick = {} if competing is None else {"clone": competing}
+            interacting = window["count_interacting"].sel(pick).sum("clone")
+            rho_t = interacting.mean("time") / area
             values["rho_t"] = rho_t
+            theory = values["alive_fraction_theory"]
+            if competing is not None and "clone" in theory.dims:  # clone A, not a passive one
+                values = values.drop_dims("clone").assign(
+                    alive_fraction_theory=theory.sel(clone=competing)
+                )
             values["t_start"] = values.attrs["t_start"]
             if "region_active_density" in run:
                 values["region_rho_h"] = window["region_active_density"].mean("time")

@@ -9,7 +9,9 @@ The model parameters (k_death = `model.death_rate`, T_deg = `model.degradation_t
 `model.effective_removal_threshold`) are not restated here: a parameter left out is taken from
 `config` (the `turnover.Config` of the run, e.g. the one stored with its observables), and
 without a config from the engine's defaults (`turnover._core.default_config()`, docs/model.md,
-Parameters); `model_parameters` gives them.
+Parameters); `model_parameters` gives them. A clone may have its own k_death and T_deg
+(docs/model.md, Cell types): ``clone=`` takes that clone's; without it the value shared by the
+competing clones is used, and a ValueError asks for ``clone=`` where they differ.
 
 Units: time in the unit where k_death = 0.01 and T_deg = 10 (docs/model.md, Units); densities in
 cells per unit length (1D) or per unit area (2D), the unit length being the node diameter.
@@ -45,16 +47,55 @@ _scale = np.vectorize(_degradation_scale, otypes=[np.float64])
 _rate = np.vectorize(_degradation_rate, otypes=[np.float64])
 
 
-def model_parameters(config: Config | None = None) -> dict[str, Any]:
+def model_parameters(
+    config: Config | None = None, clone: str | int | None = None
+) -> dict[str, Any]:
     """The model parameters (the ``[model]`` table, docs/model.md, Parameters) of `config`, or
-    the engine's defaults (`turnover._core.default_config()`) when `config` is None."""
-    return config.model if config is not None else default_config()["model"]
+    the engine's defaults (`turnover._core.default_config()`) when `config` is None.
+
+    A clone may have its own cell parameters (docs/model.md, Cell types;
+    `Config.clone_parameters`). With `clone` (a name or an index) those of that clone replace
+    ``[model]``'s. Without it each cell parameter is the value the competing clones share
+    (`Config.competing_clones`; ``[model]``'s when no clone overrides it), and NaN where they
+    differ: then pass `clone`."""
+    if config is None:
+        if clone is not None:
+            raise ValueError(f"clone={clone!r} needs config= (the config that has the clone)")
+        return default_config()["model"]
+    model = config.model
+    per_clone = config.clone_parameters()
+    if clone is not None:
+        index = clone if isinstance(clone, int) else config.clone_index(clone)
+        model.update(per_clone[index])
+        return model
+    names = [c["name"] for c in config.clones]
+    competing = [per_clone[names.index(n)] for n in config.competing_clones()]
+    for key in per_clone[0]:
+        values = {params[key] for params in competing}
+        model[key] = values.pop() if len(values) == 1 else math.nan
+    return model
 
 
-def _parameter(value: float | None, name: str, config: Config | None) -> float:
-    """`value`, or when it is None the model parameter `name` of `config` (or the engine's
+def _parameter(
+    value: float | None, name: str, config: Config | None, clone: str | int | None = None
+) -> float:
+    """`value`, or when it is None the model parameter `name` of `config` (of its clone
+    `clone`, or the value its competing clones share; without a config the engine's
     default)."""
-    return float(model_parameters(config)[name]) if value is None else float(value)
+    if value is not None:
+        return float(value)
+    resolved = float(model_parameters(config, clone)[name])
+    if math.isnan(resolved) and config is not None:
+        values = ", ".join(
+            f"{c['name']} {p[name]:g}"
+            for c, p in zip(config.clones, config.clone_parameters(), strict=True)
+            if c["name"] in config.competing_clones()
+        )
+        raise ValueError(
+            f"the competing clones have different {name} ({values}); pass clone= (the clone "
+            f"whose value to use) or {name}="
+        )
+    return resolved
 
 
 def _result(values: np.ndarray) -> np.ndarray | float:
@@ -93,6 +134,7 @@ def degradation_rate(
     threshold: float | None = None,
     *,
     config: Config | None = None,
+    clone: str | int | None = None,
 ) -> np.ndarray | float:
     r"""Effective degradation rate k_deg(E), elementwise.
 
@@ -114,12 +156,14 @@ def degradation_rate(
             `model.effective_removal_threshold` of `config`.
         config: the config whose model parameters fill in those left out (None: the engine's
             defaults).
+        clone: the clone (name or index) of `config` whose own T_deg to use; None: the value
+            the competing clones share (`model_parameters`).
 
     Returns:
         k_deg (1/time), shaped like E; a float for a scalar E.
     """
     e = np.asarray(degradation_factor, dtype=np.float64)
-    t_deg = _parameter(degradation_time, "degradation_time", config)
+    t_deg = _parameter(degradation_time, "degradation_time", config, clone)
     s = _parameter(threshold, "effective_removal_threshold", config)
     return _result(_rate(e, t_deg, s))
 
@@ -131,6 +175,7 @@ def active_fraction(
     threshold: float | None = None,
     *,
     config: Config | None = None,
+    clone: str | int | None = None,
 ) -> np.ndarray | float:
     r"""Predicted fraction of the interacting cells that are alive, rho_h / rho~_t.
 
@@ -153,14 +198,18 @@ def active_fraction(
             `model.effective_removal_threshold` of `config`.
         config: the config whose model parameters fill in those left out (None: the engine's
             defaults).
+        clone: the clone (name or index) of `config` whose own cell parameters (k_death,
+            T_deg) to use; None: the values the competing clones share (`model_parameters`).
 
     Returns:
         rho_h / rho~_t (dimensionless), shaped like E; a float for a scalar E.
     """
     k_deg = np.asarray(
-        degradation_rate(degradation_factor, degradation_time, threshold, config=config)
+        degradation_rate(
+            degradation_factor, degradation_time, threshold, config=config, clone=clone
+        )
     )
-    k_death = _parameter(death_rate, "death_rate", config)
+    k_death = _parameter(death_rate, "death_rate", config, clone)
     return _result(1.0 / (1.0 + k_death / k_deg))
 
 
@@ -172,6 +221,7 @@ def active_density(
     threshold: float | None = None,
     *,
     config: Config | None = None,
+    clone: str | int | None = None,
 ) -> np.ndarray | float:
     r"""Predicted homeostatic active density rho_h(E) from the interacting density rho~_t.
 
@@ -194,18 +244,24 @@ def active_density(
         threshold: s; None: `model.effective_removal_threshold` of `config`.
         config: the config whose model parameters fill in those left out (None: the engine's
             defaults).
+        clone: the clone (name or index) of `config` whose own cell parameters (k_death,
+            T_deg) to use; None: the values the competing clones share (`model_parameters`).
 
     Returns:
         rho_h in the unit of ``interacting_density``, shaped like ``np.broadcast(E, rho~_t)``.
     """
     fraction = active_fraction(
-        degradation_factor, death_rate, degradation_time, threshold, config=config
+        degradation_factor, death_rate, degradation_time, threshold, config=config, clone=clone
     )
     return _result(np.asarray(interacting_density, dtype=np.float64) * fraction)
 
 
 def generations(
-    t: ArrayLike, death_rate: float | None = None, *, config: Config | None = None
+    t: ArrayLike,
+    death_rate: float | None = None,
+    *,
+    config: Config | None = None,
+    clone: str | int | None = None,
 ) -> np.ndarray | float:
     r"""Time in generations, t k_death / ln 2.
 
@@ -220,9 +276,11 @@ def generations(
         death_rate: k_death (1/time); None: `model.death_rate` of `config`.
         config: the config whose model parameters fill in those left out (None: the engine's
             defaults).
+        clone: the clone (name or index) of `config` whose own k_death to use; None: the
+            value the competing clones share (`model_parameters`).
 
     Returns:
         t in generations (dimensionless), shaped like t; a float for a scalar t.
     """
-    k_death = _parameter(death_rate, "death_rate", config)
+    k_death = _parameter(death_rate, "death_rate", config, clone)
     return _result(np.asarray(t, dtype=np.float64) * k_death / math.log(2.0))
