@@ -40,7 +40,7 @@ def measure(geometry: str, threads: int, warmup: float, span: float) -> dict[str
     sim = turnover.Simulation(cfg)
     sim.run(until=warmup)
     cells = sim.cell_count
-    steps = sim._engine.steps_until(warmup + span)
+    steps = sim.steps_until(warmup + span)
     start = time.perf_counter()
     sim.run(until=warmup + span)
     wall = time.perf_counter() - start

@@ -20,6 +20,7 @@ Usage:
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import tempfile
 import time
@@ -77,7 +78,7 @@ def report(geometry: str, a: argparse.Namespace) -> None:
                 5, lambda: writer.append(sim.state(), sim.degradation_scales(), sim.step)
             )
         per_frame = gsd_path.stat().st_size / 5
-        many = [dict(row, time=float(k), step=k) for k in range(n_obs)]
+        many = [dataclasses.replace(row, time=float(k), step=k) for k in range(n_obs)]
         build = mean_time(1, lambda: observables.observations_to_dataset(many, cfg, seed=1))
         ds = observables.observations_to_dataset(many, cfg, seed=1)
         nc_path = Path(tmp) / "observables.nc"

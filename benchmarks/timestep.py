@@ -62,9 +62,9 @@ def homeostasis(
         node_steps += nodes * (sim.step - steps)
         if t > equilibrate:
             o = sim.observe()
-            alive = float(np.sum(o["alive"]))
+            alive = float(np.sum(o.alive))
             rho.append(alive / area)
-            pressure.append(float(np.sum(o["backbone_force_alive"])) / alive)
+            pressure.append(float(np.sum(o.backbone_force_alive)) / alive)
     wall = time.perf_counter() - start
     return block_average(np.array(rho), 10), block_average(np.array(pressure), 10), wall, node_steps
 

@@ -119,6 +119,25 @@ annulus_count = 3
 """
 
 
+#: A crowded 6 x 6 box growing fast: with dt = 0.1 the first crowded step moves nodes by more
+#: than a radius, and the run fails (SimulationError) within a few time units. Tests put
+#: `dt` before it, and `final_time` (its [run] table is last) and further tables after it.
+BLOWING_UP = """\
+[geometry]
+kind = "periodic-2d"
+size = [6.0, 6.0]
+
+[init]
+density = 0.3
+
+[model]
+growth_rate = 1.0
+
+[run]
+equilibration_time = 0.0
+"""
+
+
 def tiny_study(directory, kind: str):
     """TINY_STUDY in the geometry `kind` (a 6 x 6 box, a disk of radius 4 or a ring of length
     30), written to directory/KIND.toml; returns its path."""

@@ -18,7 +18,7 @@ import pytest
 from click.testing import CliRunner
 
 import turnover
-from conftest import TINY_STUDY, TINY_TOML, assert_datasets_equal, tiny_study
+from conftest import BLOWING_UP, TINY_STUDY, TINY_TOML, assert_datasets_equal, tiny_study
 from turnover.cli import main
 from turnover.io.observables import read_observables
 
@@ -316,21 +316,13 @@ def test_info_describes_the_run_directory(cli_run):
         assert re.search(rf"{re.escape(name)} +\d+(\.\d)? k?B", text), name
 
 
-BLOWING_UP = """\
+#: One clone in the BLOWING_UP box with dt = 0.1: it fails within its two time units.
+FAILING_RUN = f"""\
 dt = 0.1
-[geometry]
-kind = "periodic-2d"
-size = [6.0, 6.0]
+{BLOWING_UP}final_time = 2.0
 [[clones]]
 name = "A"
 degradation_factor = 0.0
-[init]
-density = 0.3
-[model]
-growth_rate = 1.0
-[run]
-equilibration_time = 0.0
-final_time = 2.0
 [observe]
 every = 1.0
 """
@@ -340,7 +332,7 @@ def test_info_on_a_failed_run_says_what_will_help(tmp_path):
     """Issue 17, item 6: not 'continue it with --resume' (which fails at the same step) but a
     smaller dt; with it the run recovers, and info lists the change."""
     config = tmp_path / "b.toml"
-    config.write_text(BLOWING_UP)
+    config.write_text(FAILING_RUN)
     out = tmp_path / "b"
     failed = CliRunner().invoke(main, ["run", str(config), "--out", str(out), "--quiet"])
     assert failed.exit_code == 1

@@ -29,8 +29,8 @@ def homeostasis(e: float, length: float, samples: int, seed: int) -> dict[str, n
     for k in range(samples):
         sim.run(until=float(k + 1))
         counts = sim.observe()
-        alive[k] = counts["alive"].sum()
-        interacting[k] = counts["interacting"].sum()
+        alive[k] = counts.alive.sum()
+        interacting[k] = counts.interacting.sum()
     return {"alive": alive, "interacting": interacting}
 
 
@@ -102,9 +102,9 @@ def test_homeostatic_density_and_pressure_match_the_validated_values(e):
     for k in range(200):
         sim.run(until=(k + 1) * every)
         o = sim.observe()
-        alive = o["alive"].sum()
+        alive = o.alive.sum()
         density.append(alive / size**2)
-        pressure.append(o["backbone_force_alive"].sum() / alive)
+        pressure.append(o.backbone_force_alive.sum() / alive)
     for name, values, (reference, reference_error) in zip(
         ("rho_h", "P_h"), (density, pressure), VALIDATED_2D[e], strict=True
     ):

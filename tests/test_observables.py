@@ -42,7 +42,7 @@ def disk(radius: float = 8.0, **fields) -> Config:
 
 @pytest.fixture(scope="module")
 def disk_run():
-    """observe() dicts and states of a crowded disk, every 2 time units from the fill."""
+    """Observations and states of a crowded disk, every 2 time units from the fill."""
     cfg = disk(observe={"regions": {"outer": [8, 9], "bulk": [0], "middle": [4, 5, 4]}})
     sim = Simulation(cfg)
     obs, states, scales = [], [], []
@@ -66,8 +66,8 @@ def test_dimensions_coordinates_and_attributes(disk_run):
         "annulus": 10,
         "region": 3,
     }
-    np.testing.assert_array_equal(ds.time, [o["time"] for o in obs])
-    np.testing.assert_array_equal(ds.step, [o["step"] for o in obs])
+    np.testing.assert_array_equal(ds.time, [o.time for o in obs])
+    np.testing.assert_array_equal(ds.step, [o.step for o in obs])
     assert list(ds.clone.values) == ["H", "L"]
     np.testing.assert_array_equal(ds.degradation_factor, [20.0, 0.0])
     assert list(ds.region.values) == ["bulk", "middle", "outer"]  # as resolved (sorted)
@@ -137,45 +137,45 @@ def test_pressures_and_local_quantities_follow_the_formulas(disk_run):
     a_k = math.pi * 64 / 10
     regions = {"bulk": [0], "middle": [4, 5], "outer": [8, 9]}
     for k, o in enumerate(obs):
-        vc, vb = o["virial_contact"], o["virial_backbone"]
+        vc, vb = o.virial_contact, o.virial_backbone
         assert ds.virial_pressure[k] == pytest.approx(np.trace(vc + vb) / (2 * area), rel=1e-14)
         np.testing.assert_allclose(ds.stress_contact[k], -vc / area, rtol=1e-15)
         np.testing.assert_allclose(ds.stress_backbone[k], -vb / area, rtol=1e-15)
         np.testing.assert_allclose(ds.stress_total[k], -(vc + vb) / area, rtol=1e-14)
-        np.testing.assert_array_equal(ds.virial_wall[k], o["virial_wall"])
+        np.testing.assert_array_equal(ds.virial_wall[k], o.virial_wall)
         assert ds.wall_force_per_length[k] == pytest.approx(
-            o["wall_force"] / (2 * math.pi * 8.0), rel=1e-15
+            o.wall_force / (2 * math.pi * 8.0), rel=1e-15
         )
-        n_alive, n_all = o["alive"].sum(), o["alive"].sum() + o["dead"].sum()
-        f_alive = o["backbone_force_alive"].sum()
+        n_alive, n_all = o.alive.sum(), o.alive.sum() + o.dead.sum()
+        f_alive = o.backbone_force_alive.sum()
         assert ds.backbone_force_alive_mean[k] == pytest.approx(f_alive / n_alive, rel=1e-14)
         assert ds.backbone_force_all_mean[k] == pytest.approx(
-            (f_alive + o["backbone_force_dead"].sum()) / n_all, rel=1e-14
+            (f_alive + o.backbone_force_dead.sum()) / n_all, rel=1e-14
         )
         with np.errstate(invalid="ignore"):
-            per_clone = o["backbone_force_alive"] / o["alive"]
+            per_clone = o.backbone_force_alive / o.alive
         np.testing.assert_allclose(ds.backbone_force_alive_mean_per_clone[k], per_clone)
         # per annulus
-        w_alive, w_dead = o["annulus_alive"], o["annulus_dead"]
-        np.testing.assert_allclose(ds.annulus_virial_pressure[k], o["annulus_virial"] / (2 * a_k))
+        w_alive, w_dead = o.annuli.alive, o.annuli.dead
+        np.testing.assert_allclose(ds.annulus_virial_pressure[k], o.annuli.virial / (2 * a_k))
         np.testing.assert_allclose(ds.annulus_active_density[k], w_alive.sum(1) / a_k)
         with np.errstate(invalid="ignore", divide="ignore"):
             np.testing.assert_allclose(
                 ds.annulus_fitness[k], (w_alive + w_dead) / (w_alive + w_dead).sum(1)[:, None]
             )
             np.testing.assert_allclose(
-                ds.annulus_nematic_order[k], o["annulus_nematic"] / o["annulus_weight"]
+                ds.annulus_nematic_order[k], o.annuli.nematic / o.annuli.weight
             )
             np.testing.assert_allclose(
                 ds.annulus_backbone_force_alive_mean[k],
-                o["annulus_backbone_force_alive"] / w_alive.sum(1),
+                o.annuli.backbone_force_alive / w_alive.sum(1),
             )
         # per region: sum over its annuli first, then divide
         for name, annuli in regions.items():
             r = ds.sel(region=name).isel(time=k)
             total = (w_alive + w_dead)[annuli].sum(0)
             assert float(r.region_virial_pressure) == pytest.approx(
-                o["annulus_virial"][annuli].sum() / (2 * a_k * len(annuli)), rel=1e-13
+                o.annuli.virial[annuli].sum() / (2 * a_k * len(annuli)), rel=1e-13
             )
             np.testing.assert_allclose(r.region_fitness, total / total.sum(), rtol=1e-13)
             np.testing.assert_allclose(r.region_alive, w_alive[annuli].sum(0), rtol=1e-13)
@@ -183,10 +183,10 @@ def test_pressures_and_local_quantities_follow_the_formulas(disk_run):
                 w_alive[annuli].sum() / (a_k * len(annuli)), rel=1e-13
             )
             assert float(r.region_nematic_order) == pytest.approx(
-                o["annulus_nematic"][annuli].sum() / o["annulus_weight"][annuli].sum(), rel=1e-12
+                o.annuli.nematic[annuli].sum() / o.annuli.weight[annuli].sum(), rel=1e-12
             )
             assert float(r.region_backbone_force_alive_mean) == pytest.approx(
-                o["annulus_backbone_force_alive"][annuli].sum() / w_alive[annuli].sum(),
+                o.annuli.backbone_force_alive[annuli].sum() / w_alive[annuli].sum(),
                 rel=1e-12,
             )
 
@@ -308,9 +308,9 @@ def test_interface_and_mixing_follow_the_contact_counts(disk_run):
     cfg, obs, _, _ = disk_run
     ds = observations_to_dataset(obs, cfg, seed=2)
     for k, o in enumerate(obs):
-        c = np.asarray(o["contacts"])
+        c = np.asarray(o.contacts)
         np.testing.assert_array_equal(c, c.T)
-        alive = np.asarray(o["alive"], dtype=float)
+        alive = np.asarray(o.alive, dtype=float)
         x = alive / alive.sum()
         unlike = c[0, 1]
         assert ds.interface_per_cell[k] == pytest.approx(unlike / alive.sum(), rel=1e-12)
@@ -322,6 +322,6 @@ def test_interface_and_mixing_follow_the_contact_counts(disk_run):
         assert ds.contact_mixing[k] == pytest.approx(mixing, rel=1e-12)
     # labels are drawn independently of position (protocol random-labels): mixed clones,
     # contact_mixing = 1 up to the sampling error of the few hundred contacts
-    total = int(np.triu(obs[-1]["contacts"]).sum())
+    total = int(np.triu(obs[-1].contacts).sum())
     assert total > 200
     assert float(ds.contact_mixing[-1]) == pytest.approx(1.0, abs=4 / np.sqrt(total))

@@ -161,10 +161,10 @@ def test_bad_state_names_the_field(kind, overrides, field):
 
 
 @pytest.fixture(scope="module")
-def checkpoint_bytes():
+def checkpoint_bytes(tmp_path_factory):
     sim = Simulation(_cfg().with_values({"run.equilibration_time": 1.0}), seed=3)
     sim.run(until=-0.5)
-    return sim._engine.checkpoint()
+    return sim.save_checkpoint(tmp_path_factory.mktemp("checkpoint") / "run.ckpt").read_bytes()
 
 
 def _mutations(good: bytes):

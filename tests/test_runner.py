@@ -193,6 +193,36 @@ def test_extending_a_finished_run_equals_running_to_the_later_time(tmp_path, tin
     assert read_observables(out / "observables.nc").sizes["time"] == 24
 
 
+class Recorder:
+    """A user's writer: the times it wrote at, and the calls to flush and close."""
+
+    def __init__(self, period: float) -> None:
+        self.trigger = turnover.triggers.Periodic(period)
+        self.calls: list[tuple[str, float]] = []
+
+    def write(self, sim: turnover.Simulation) -> None:
+        self.calls.append(("write", round(sim.time, 6)))
+
+    def flush(self) -> None:
+        self.calls.append(("flush", 0.0))
+
+    def close(self) -> None:
+        self.calls.append(("close", 0.0))
+
+
+def test_a_users_writer_runs_with_the_run_and_leaves_its_files_alone(
+    tmp_path, tiny_toml, reference
+):
+    recorder = Recorder(5.0)
+    out = turnover.run(tiny_toml, tmp_path / "run", progress=False, writers=[recorder])
+    assert_runs_equal(reference, out)
+    writes = [t for what, t in recorder.calls if what == "write"]
+    assert writes == [-10.0, -5.0, 0.0, 5.0, 10.0]  # the first state, then its grid
+    # flushed before each checkpoint (the first state, t = -8, -4, ..., 8, the end)
+    assert [what for what, _ in recorder.calls].count("flush") == 7
+    assert recorder.calls[-1] == ("close", 0.0)
+
+
 def test_interrupt_then_resume_equals_an_uninterrupted_run(
     tmp_path, tiny_toml, reference, monkeypatch
 ):
@@ -359,12 +389,11 @@ def test_concurrent_resume_is_refused(tmp_path, reference):
 SLOW_RESUME = """\
 import sys, time
 import turnover
-from turnover import runner
-advance = runner._Job.advance
-def slow(self, steps, update):
+advance = turnover.Simulation.advance
+def slow(self, steps, callback=None):
     time.sleep(60)
-    advance(self, steps, update)
-runner._Job.advance = slow
+    advance(self, steps, callback)
+turnover.Simulation.advance = slow
 turnover.run(None, sys.argv[1], resume=True, final_time=12.0, progress=False)
 """
 

@@ -8,15 +8,28 @@ K_int = K.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import os
 import re
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import turnover
 from conftest import assert_states_identical, two_clones
-from turnover import CheckpointError, Config, ConfigError, Simulation, SimulationError, State
+from turnover import (
+    CheckpointError,
+    Config,
+    ConfigError,
+    Observation,
+    Simulation,
+    SimulationError,
+    State,
+    triggers,
+)
+from turnover.simulation import CHUNK_TIME
 
 K = 100.0  # Hertz prefactor, docs/model.md, Contact force [INFERRED]
 
@@ -226,8 +239,10 @@ def test_checkpoint_resume_is_bit_identical(tmp_path):
     f1, f2 = resumed.forces(), straight.forces()
     np.testing.assert_array_equal(f1.node_forces, f2.node_forces)
     np.testing.assert_array_equal(f1.backbone_force, f2.backbone_force)
-    for key, value in straight.observe().items():
-        np.testing.assert_array_equal(resumed.observe()[key], value)
+    expected, got = straight.observe(), resumed.observe()
+    assert expected.annuli is None  # a periodic box
+    for field in dataclasses.fields(expected):
+        np.testing.assert_array_equal(getattr(got, field.name), getattr(expected, field.name))
 
 
 def test_checkpoint_resumes_on_another_thread_count(tmp_path):
@@ -551,3 +566,59 @@ def test_blow_up_names_the_step_cell_and_dt():
     sim = Simulation.from_state(box(dt=0.1), st)
     with pytest.raises(SimulationError, match=r"(?s)step 0.*cell.*dt"):
         sim.run(until=1.0)
+
+
+def test_advance_calls_back_after_every_chunk():
+    sim = Simulation(box(run={"equilibration_time": 4.0, "final_time": 0.0}))
+    chunk = round(CHUNK_TIME / sim.dt)
+    calls = []
+    sim.advance(2 * chunk + 3, lambda node_steps, left: calls.append((node_steps, left)))
+    assert [left for _, left in calls] == [chunk + 3, 3, 0]
+    assert all(n > 0 and n % 2 == 0 for n, _ in calls)
+    assert sim.step == 2 * chunk + 3
+
+
+def test_writers_write_at_the_steps_that_reach_their_trigger_times():
+    class Times:
+        def __init__(self, trigger):
+            self.trigger = trigger
+            self.times = []
+
+        def write(self, sim):
+            self.times.append(sim.time)
+
+    sim = Simulation(box(run={"equilibration_time": 2.0, "final_time": 0.0}))
+    shifted, whole = Times(triggers.Periodic(0.5, phase=0.25)), Times(triggers.Periodic(1.0))
+    chunks = []
+    sim.run(writers=[shifted, whole], before_chunk=lambda: chunks.append(sim.time))
+    # not at the start (t = -2), up to and including the end
+    np.testing.assert_allclose(shifted.times, [-1.75, -1.25, -0.75, -0.25], atol=1e-9)
+    np.testing.assert_allclose(whole.times, [-1.0, 0.0], atol=1e-9)
+    assert chunks[0] == pytest.approx(-2.0)
+    assert sim.time == pytest.approx(0.0, abs=1e-9)
+    with pytest.raises(ValueError, match="positive"):
+        triggers.Periodic(0.0)
+
+
+def test_observe_returns_a_frozen_observation_with_per_clone_shapes():
+    sim = Simulation(box())
+    o = sim.observe()
+    assert isinstance(o, Observation)
+    assert (o.time, o.step) == (sim.time, sim.step)
+    assert o.alive.shape == o.dead.shape == o.speed.shape == (2,)
+    assert o.polarity.shape == (2, 2)
+    assert o.contacts.shape == o.virial_contact.shape == (2, 2)
+    assert o.annuli is None
+    assert int(o.alive.sum() + o.dead.sum()) == sim.cell_count
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        o.time = 1.0  # type: ignore[misc]
+
+
+def test_only_the_simulation_module_touches_the_engine():
+    package = Path(turnover.__file__).parent
+    touching = [
+        str(path.relative_to(package))
+        for path in package.rglob("*.py")
+        if "._engine" in path.read_text() and path.name != "simulation.py"
+    ]
+    assert touching == []

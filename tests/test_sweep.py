@@ -23,6 +23,7 @@ import pytest
 from click.testing import CliRunner
 
 import turnover
+from conftest import BLOWING_UP
 from turnover import Study, StudyError
 from turnover.cli import main
 from turnover.io.observables import read_observables
@@ -82,7 +83,8 @@ checkpoint_every = 1.0
 
 
 #: One pair, a sweep over dt: the run at dt = 0.1 blows up (SimulationError).
-FAILING_STUDY = """\
+#: The BLOWING_UP box at dt = 0.001 (finishes) and 0.1 (fails).
+FAILING_STUDY = f"""\
 [study]
 seed = 3
 pairs = [[20, 0]]
@@ -91,19 +93,7 @@ realisations = 1
 [sweep]
 dt = [0.001, 0.1]
 
-[geometry]
-kind = "periodic-2d"
-size = [6.0, 6.0]
-
-[init]
-density = 0.3
-
-[model]
-growth_rate = 1.0
-
-[run]
-equilibration_time = 0.0
-final_time = 5.0
+{BLOWING_UP}final_time = 5.0
 """
 
 

@@ -19,6 +19,7 @@ the Python workflow around it::
 import importlib
 from typing import TYPE_CHECKING, Any
 
+from turnover import triggers
 from turnover._core import (
     CheckpointError,
     ConfigError,
@@ -30,22 +31,25 @@ from turnover._core import (
     node_weight,
 )
 from turnover.config import Config
+from turnover.observation import Observation
 from turnover.simulation import Simulation
 from turnover.state import Forces, State
 
 if TYPE_CHECKING:
+    from turnover import writers
     from turnover.io.run_dir import RunDirectoryError
     from turnover.io.study_dir import StudyError, load_study
     from turnover.io.trajectory import read_frame
-    from turnover.runner import PopulationWarning, run
+    from turnover.runner import run
     from turnover.study import Study
+    from turnover.writers import PopulationWarning
 
 #: Names imported on first use: the run workflow needs xarray and gsd, which take longer to
 #: import than the rest of the package (`turnover --version` should not wait for them).
 _LAZY = {
     "run": "turnover.runner",
     "RunDirectoryError": "turnover.io.run_dir",
-    "PopulationWarning": "turnover.runner",
+    "PopulationWarning": "turnover.writers",
     "read_frame": "turnover.io.trajectory",
     "load_study": "turnover.io.study_dir",
     "Study": "turnover.study",
@@ -54,6 +58,8 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
+    if name == "writers":  # the submodule (it imports xarray and gsd)
+        return importlib.import_module("turnover.writers")
     module = _LAZY.get(name)
     if module is None:
         raise AttributeError(f"module 'turnover' has no attribute {name!r}")
@@ -67,6 +73,7 @@ __all__ = [
     "Config",
     "ConfigError",
     "Forces",
+    "Observation",
     "PopulationWarning",
     "RunDirectoryError",
     "Simulation",
@@ -82,4 +89,6 @@ __all__ = [
     "node_weight",
     "read_frame",
     "run",
+    "triggers",
+    "writers",
 ]

@@ -184,7 +184,8 @@ def run_command(
     run.final_time; status.json and observables.nc name the source (started_from).
     """
     from turnover.config import Config, parse_overrides
-    from turnover.runner import STATUS_FILE, describe, run
+    from turnover.io.run_dir import STATUS_FILE, describe
+    from turnover.runner import run
 
     began = time.perf_counter()
     if resume and not (out / STATUS_FILE).exists() and not (out.is_dir() and any(out.iterdir())):
@@ -233,8 +234,8 @@ def info(out: Path) -> None:
 
     For a study directory (turnover sweep): the study and how many runs are in each state.
     """
+    from turnover.io.run_dir import describe
     from turnover.io.study_dir import INDEX_FILE, describe_study
-    from turnover.runner import describe
 
     with _one_line_errors(out):
         if (out / INDEX_FILE).exists():
@@ -550,6 +551,7 @@ def demo(
     are small, the runs short and the ensembles tiny.
     """
     from turnover.figures import make_figures
+    from turnover.io.study_dir import INDEX_FILE
     from turnover.study import Study
     from turnover.sweep import sweep
 
@@ -561,7 +563,7 @@ def demo(
         for path in files:
             study = Study.from_toml(path, scale=scale)
             target = out / path.stem
-            if overwrite and (target / "index.json").exists():
+            if overwrite and (target / INDEX_FILE).exists():
                 shutil.rmtree(target)
             click.echo(f"{study.name}: {len(study)} runs at the {scale} scale into {target}")
             result = sweep(
@@ -569,7 +571,7 @@ def demo(
                 target,
                 scheduler=scheduler,
                 workers=workers,
-                resume=(target / "index.json").exists(),
+                resume=(target / INDEX_FILE).exists(),
             )
             if result.failed:
                 run_id, error = next(iter(result.failed.items()))

@@ -102,20 +102,19 @@ def calibrate(
         }
     )
     sim = Simulation(small, seed=1)
-    engine = sim._engine
-    chunk = max(1, round(1.0 / engine.dt))
+    chunk = max(1, round(1.0 / sim.dt))
     began = clock()
-    previous = engine.cell_count
-    while engine.time < CALIBRATION_GROWTH and clock() - began < seconds:
-        engine.advance(chunk)
+    previous = sim.cell_count
+    while sim.time < CALIBRATION_GROWTH and clock() - began < seconds:
+        sim.advance(chunk)
         # crowded: the population stopped growing (within 2 % per time unit)
-        if engine.time > 20.0 and engine.cell_count < 1.02 * previous:
+        if sim.time > 20.0 and sim.cell_count < 1.02 * previous:
             break
-        previous = engine.cell_count
+        previous = sim.cell_count
     node_steps, began = 0, clock()
     while True:
-        cells = engine.cell_count
-        engine.advance(chunk)
+        cells = sim.cell_count
+        sim.advance(chunk)
         node_steps += 2 * cells * chunk
         elapsed = clock() - began
         if elapsed >= seconds:
@@ -123,10 +122,10 @@ def calibrate(
     return Calibration(
         geometry=kind,
         node_steps_per_s=node_steps / elapsed,
-        cells_per_measure=engine.cell_count / small.domain.measure,
-        nodes=2 * engine.cell_count,
+        cells_per_measure=sim.cell_count / small.domain.measure,
+        nodes=2 * sim.cell_count,
         seconds=elapsed,
-        time=engine.time,
+        time=sim.time,
     )
 
 

@@ -400,8 +400,8 @@ def run_figures(
     checkpoint's cells without a trajectory), written into `out` (default ``run_dir/plots``),
     replacing those three files. Reads saved files only. Returns the paths written."""
     from turnover.io.observables import read_observables
+    from turnover.io.run_dir import CHECKPOINT_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, describe
     from turnover.io.trajectory import frame_count, read_frame
-    from turnover.runner import CHECKPOINT_FILE, OBSERVABLES_FILE, TRAJECTORY_FILE, describe
     from turnover.simulation import Simulation
 
     run_dir = Path(run_dir)

@@ -5,14 +5,17 @@ observables.nc, trajectory.gsd (if ``observe.snapshot_every`` > 0), checkpoint.c
 status.json. `turnover.io.run_dir` owns that format (the file names, status.json, `describe`,
 the in-use check); this module is the run loop.
 
-Observations are taken at the first state and on the grid t = k ``observe.every`` (k an
-integer, t < 0 included), snapshots at the first state and on t = k ``observe.snapshot_every``,
-checkpoints at the first state, on t = k ``observe.checkpoint_every`` and at the end. At a
-checkpoint the GSD file is flushed, then observables.nc rewritten, then the checkpoint written,
-then status.json: a run killed at any moment leaves files that hold everything up to the last
-checkpoint, and perhaps more, which ``resume=True`` drops before it continues. Since the
-trajectory does not depend on when it is observed or checkpointed (architecture.md,
-Contracts), a resumed run's files hold the same values as an uninterrupted run's.
+The run's files are written by writers (`turnover.writers`) on periodic triggers
+(`turnover.triggers.Periodic`): observations at the first state and on the grid
+t = k ``observe.every`` (k an integer, t < 0 included), snapshots at the first state and on
+t = k ``observe.snapshot_every``, checkpoints at the first state, on t = k
+``observe.checkpoint_every`` and at the end; `run`'s ``writers`` add the user's own. At a
+checkpoint the GSD file is flushed, then observables.nc rewritten (then the user's writers
+flushed), then the checkpoint written, then status.json: a run killed at any moment leaves
+files that hold everything up to the last checkpoint, and perhaps more, which ``resume=True``
+drops before it continues. Since the trajectory does not depend on when it is observed or
+checkpointed (architecture.md, Contracts), a resumed run's files hold the same values as an
+uninterrupted run's.
 """
 
 from __future__ import annotations
@@ -20,11 +23,9 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
-import math
 import os
 import signal
-import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -33,8 +34,7 @@ import xarray as xr
 
 from turnover._atomic import atomic_write
 from turnover._core import ConfigError, SimulationError
-from turnover._progress import RunProgress
-from turnover._provenance import __version__, git_commit, now
+from turnover._provenance import now
 from turnover._signals import on_stop_signals
 from turnover.config import Config, _flatten
 from turnover.io import observables, run_dir, trajectory
@@ -48,8 +48,17 @@ from turnover.io.run_dir import (
     RunDirectoryError,
     describe,
 )
-from turnover.simulation import Simulation, _seed
+from turnover.simulation import Progress, Simulation, _seed
 from turnover.state import State
+from turnover.triggers import Periodic
+from turnover.writers import (
+    CheckpointWriter,
+    ObservablesWriter,
+    PopulationWarning,
+    SnapshotWriter,
+    Writer,
+)
+from turnover.writers import close as close_writer
 
 #: Config entries that may differ between a run directory and the config that resumes it:
 #: the seed and final time are the run's own (``seed=``, ``final_time=``), and the thread
@@ -63,13 +72,7 @@ RESUME_CHANGEABLE_KEYS = frozenset(
 )
 #: Of those, the ones the engine holds: changing one restarts the engine from the cells.
 _ENGINE_KEYS = frozenset({"dt", "neighbors.skin", "run.max_cells"})
-#: Longest stretch of simulated time between two updates of the progress bar.
-CHUNK_TIME = 1.0
 _TOML_SEED_LIMIT = 2**63
-
-
-class PopulationWarning(RuntimeWarning):
-    """The population of a run died out (no alive cell left)."""
 
 
 class RunInterrupted(KeyboardInterrupt):
@@ -90,9 +93,10 @@ def run(
     resume: bool = False,
     overwrite: bool = False,
     final_time: float | None = None,
-    progress: bool | Callable[[float, int], None] = True,
+    progress: Progress = True,
     stop_when: Callable[[], bool] | None = None,
     start_from: str | os.PathLike[str] | None = None,
+    writers: Sequence[Writer] = (),
 ) -> Path:
     """Run one realization of `config` into the directory `out` and return its path.
 
@@ -125,6 +129,12 @@ def run(
     `config`'s parameters and runs to its ``run.final_time``; status.json and observables.nc
     name the source (``started_from``). Raises `RunDirectoryError` for a source that cannot
     be read or that a resumed run did not start from.
+
+    `writers` (`turnover.writers.Writer`) are written with the run's own: at the first state
+    of a new run, then after the step that reaches each time of their trigger, after the
+    observation and snapshot of that step and before its checkpoint; each is flushed before
+    every checkpoint and closed at the end. A resumed run continues from its last checkpoint,
+    so they may see the steps after it twice.
     """
     out = Path(out)
     if resume and overwrite:
@@ -150,7 +160,7 @@ def run(
         if (out / CHECKPOINT_FILE).exists():
             run_seed, changes = _check_resumable(out, config, status, seed)
             job = _Job.resumed(out, config, status, run_seed, final_time, changes)
-            job.execute(progress, stop_when)
+            job.execute(progress, stop_when, writers)
             return out
         # killed before its first checkpoint: nothing to keep, start it again (from its
         # saved state, if it had one)
@@ -177,13 +187,14 @@ def run(
     out.mkdir(parents=True, exist_ok=True)
     run_dir.remove_run_files(out)
     job.start()
-    job.execute(progress, stop_when)
+    job.execute(progress, stop_when, writers)
     return out
 
 
 class _Job:
-    """The state of one invocation of `run`: the simulation, the observations taken by this
-    process, those kept from earlier processes, and the open trajectory."""
+    """The state of one invocation of `run`: the simulation, its writers (the observations
+    taken by this process and those kept from earlier processes, the open trajectory, the
+    checkpoint) and the run's status."""
 
     def __init__(
         self,
@@ -200,6 +211,7 @@ class _Job:
         fresh: bool,
         step_offset: int = 0,
         resumes: list[dict[str, Any]] | None = None,
+        started_from: dict[str, Any] | None = None,
     ) -> None:
         self.out = out
         self.config = config
@@ -208,11 +220,8 @@ class _Job:
         self.engine_seed = sim.seed
         self.final_time = final_time
         self.start_time = start_time
-        self.created = created
-        self.kept = kept
-        self.observations: list[dict[str, Any]] = []
         self.fresh = fresh
-        self.frames = kept_frames
+        self.kept_frames = kept_frames
         # the run's step = the engine's + step_offset (an engine restarted by a resume with a
         # changed dt counts from 0); the resumes that changed the config, for provenance
         self.step_offset = step_offset
@@ -224,13 +233,26 @@ class _Job:
         self.checkpoint_step: int | None = None if fresh else self.step
         self.checkpoint_time: float | None = None if fresh else sim.time
         self.checkpointed = False
-        self.every = float(config.observe["every"])
-        self.snapshot_every = float(config.observe["snapshot_every"])
-        self.checkpoint_every = float(config.observe["checkpoint_every"])
-        self.trajectory: trajectory.TrajectoryWriter | None = None
-        self.extinct = False
         #: Where a run from a saved state started (`run`'s ``start_from``), for provenance.
-        self.started_from: dict[str, Any] | None = None
+        self.started_from = started_from
+        attrs = {}
+        if started_from is not None:  # provenance: the saved state it started from
+            attrs["started_from"] = json.dumps(started_from)
+        if self.resumes:  # provenance: where a resume changed the config
+            attrs["resumes"] = json.dumps(self.resumes)
+        self.observables = ObservablesWriter(
+            Periodic(float(config.observe["every"])),
+            out / OBSERVABLES_FILE,
+            config,
+            seed=seed,
+            created=created,
+            kept=kept,
+            step_offset=step_offset,
+            attrs=attrs,
+        )
+        # opened by execute_loop
+        self.snapshots: SnapshotWriter | None = None
+        self.checkpointer: _RunCheckpoint | None = None
         # a stop asked for by a signal (its number) or by stop_when (0)
         self.stop_signal: int | None = None
         self.stop_when: Callable[[], bool] | None = None
@@ -269,8 +291,8 @@ class _Job:
             kept=None,
             kept_frames=0,
             fresh=True,
+            started_from=None if origin is None else origin[1],
         )
-        job.started_from = None if origin is None else origin[1]
         return job
 
     def start(self) -> None:
@@ -364,8 +386,8 @@ class _Job:
             fresh=False,
             step_offset=step_offset,
             resumes=resumes,
+            started_from=status.get("started_from"),
         )
-        job.started_from = status.get("started_from")
         job.on_disk = (
             int(status.get("engine_seed", seed)),
             int(status.get("step_offset", 0)),
@@ -381,40 +403,48 @@ class _Job:
 
     # --- the loop ------------------------------------------------------------------------
 
-    def execute(self, progress: Any, stop_when: Callable[[], bool] | None = None) -> None:
+    @property
+    def frames(self) -> int:
+        """Frames in trajectory.gsd."""
+        return self.kept_frames if self.snapshots is None else self.snapshots.frames
+
+    def execute(
+        self,
+        progress: Progress,
+        stop_when: Callable[[], bool] | None = None,
+        writers: Sequence[Writer] = (),
+    ) -> None:
         if not self.fresh and self.steps_to(self.final_time) == 0 and self.finished_before():
             return
         self.stop_when = stop_when
         with self.stop_signals():
-            self.execute_loop(progress)
+            self.execute_loop(progress, writers)
 
-    def execute_loop(self, progress: Any) -> None:
+    def execute_loop(self, progress: Progress, extra: Sequence[Writer]) -> None:
         try:
-            if self.snapshot_every > 0:
-                path = self.out / TRAJECTORY_FILE
-                self.trajectory = trajectory.TrajectoryWriter(
-                    path, self.config, append=not self.fresh
+            snapshot_every = float(self.config.observe["snapshot_every"])
+            if snapshot_every > 0:
+                self.snapshots = SnapshotWriter(
+                    Periodic(snapshot_every),
+                    self.out / TRAJECTORY_FILE,
+                    self.config,
+                    append=not self.fresh,
+                    frames=self.kept_frames,
+                    step_offset=self.step_offset,
                 )
+            gsd = [] if self.snapshots is None else [self.snapshots]
+            # at a checkpoint: trajectory.gsd, then observables.nc, then the user's writers
+            self.checkpointer = _RunCheckpoint(self, [*gsd, self.observables, *extra])
+            # at one step: the observation, the snapshot, the user's writers, the checkpoint
+            writers: list[Writer] = [self.observables, *gsd, *extra, self.checkpointer]
             if self.fresh:
-                self.observe()
-                self.snapshot()
-                self.checkpoint()
+                for writer in writers:
+                    writer.write(self.sim)
             else:  # in use from now on, not from its first checkpoint: a second --resume is refused
                 self.write_status("running")
-            with self.progress_bar(progress) as update:
-                while self.steps_to(self.final_time) > 0:
-                    self.stop_if_asked()
-                    t_obs = self.next_grid_time(self.every)
-                    t_snap = self.next_grid_time(self.snapshot_every)
-                    t_ckpt = self.next_grid_time(self.checkpoint_every)
-                    steps = min(self.steps_to(t) for t in (t_obs, t_snap, t_ckpt, self.final_time))
-                    self.advance(steps, update)
-                    if self.steps_to(t_obs) == 0:
-                        self.observe()
-                    if self.steps_to(t_snap) == 0:
-                        self.snapshot()
-                    if self.steps_to(t_ckpt) == 0 or self.steps_to(self.final_time) == 0:
-                        self.checkpoint()
+            self.sim.run(
+                self.final_time, progress, writers=writers, before_chunk=self.stop_if_asked
+            )
             if not self.checkpointed or self.checkpoint_step != self.step:
                 self.checkpoint()
         except SimulationError as e:
@@ -437,8 +467,9 @@ class _Job:
             self.write_status("interrupted")
             raise
         finally:
-            if self.trajectory is not None:
-                self.trajectory.close()
+            for writer in [self.snapshots, *extra]:
+                if writer is not None:
+                    close_writer(writer)
 
     def stop_signals(self) -> contextlib.AbstractContextManager[None]:
         """SIGINT and SIGTERM ask the run to stop after the current chunk (a second one raises
@@ -463,115 +494,23 @@ class _Job:
 
     def steps_to(self, t: float) -> int:
         """Steps from now to time t; 0 once the step at which t is reached is reached."""
-        if math.isinf(t):
-            return _NEVER
-        return self.sim._engine.steps_until(t)
+        return self.sim.steps_until(t)
 
-    def next_grid_time(self, every: float) -> float:
-        """The first t = k every (k an integer) that lies after the current step."""
-        if every <= 0:
-            return math.inf
-        k = math.floor(self.sim.time / every) - 1
-        while self.steps_to(k * every) == 0:
-            k += 1
-        return k * every
-
-    def advance(self, steps: int, update: Any) -> None:
-        engine = self.sim._engine
-        chunk = max(1, round(CHUNK_TIME / engine.dt))
-        while steps > 0:
-            k = min(chunk, steps)
-            cells = engine.cell_count
-            engine.advance(k)
-            steps -= k
-            update(2 * cells * k)
-            if steps > 0:
-                self.stop_if_asked()
-
-    @contextlib.contextmanager
-    def progress_bar(self, progress: Any) -> Iterator[Any]:
-        """A bar on a terminal, a plain line a minute otherwise (`turnover._progress`), with
-        the time left estimated from node-steps; a callable `progress` instead."""
-        engine = self.sim._engine
-        if callable(progress):
-            yield lambda done: progress(engine.time, engine.cell_count)
-            return
-        node_steps = 0
-        with RunProgress(
-            engine.time,
-            self.final_time,
-            enabled=bool(progress) and self.steps_to(self.final_time) > 0,
-        ) as bar:
-
-            def update(done: int) -> None:
-                nonlocal node_steps
-                node_steps += done
-                steps_left = self.steps_to(self.final_time)
-                bar.update(engine.time, engine.cell_count, steps_left, node_steps)
-
-            yield update
-
-    # --- events --------------------------------------------------------------------------
-
-    def observe(self) -> None:
-        o = self.sim.observe()
-        o["step"] += self.step_offset
-        if not self.extinct and int(o["alive"].sum()) == 0:
-            self.extinct = True
-            warnings.warn(
-                f"{self.out}: the population died out at t = {o['time']:g} (step {o['step']}): "
-                "no alive cell is left, so nothing can grow again. Likely cause: growth too slow "
-                "for the death rate (model.growth_rate * G(F) < model.death_rate / ln 2), or "
-                "a very small domain. The run continues to its final time.",
-                PopulationWarning,
-                stacklevel=2,
-            )
-        self.observations.append(o)
-
-    def snapshot(self) -> None:
-        if self.trajectory is None:
-            return
-        sim = self.sim
-        self.trajectory.append(sim.state(), sim.degradation_scales(), self.step)
-        self.frames += 1
+    # --- the checkpoint ------------------------------------------------------------------
 
     def checkpoint(self) -> None:
-        """Flush GSD, rewrite observables.nc, write the checkpoint, update status.json."""
-        if self.trajectory is not None:
-            self.trajectory.flush()
-        observables.write_observables(self.dataset(), self.out / OBSERVABLES_FILE)
-        self.sim.save_checkpoint(self.out / CHECKPOINT_FILE)
+        """Flush GSD, rewrite observables.nc, flush the user's writers, write the checkpoint,
+        update status.json (`_RunCheckpoint`)."""
+        assert self.checkpointer is not None
+        self.checkpointer.write(self.sim)
+
+    def checkpoint_written(self) -> None:
         self.checkpoint_step = self.step
         self.checkpoint_time = self.sim.time
         self.on_disk = (self.engine_seed, self.step_offset, list(self.resumes))
         self.checkpointed = True
         finished = self.steps_to(self.final_time) == 0
         self.write_status("finished" if finished else "running")
-
-    def dataset(self) -> xr.Dataset:
-        if not self.observations:
-            assert self.kept is not None
-            ds = self.kept.copy()
-            ds.attrs.update(
-                config=self.config.to_toml(),
-                turnover_version=__version__,
-                git_commit=git_commit(),
-            )
-        else:
-            ds = observables.observations_to_dataset(
-                self.observations, self.config, seed=self.seed, created=self.created
-            )
-            if self.kept is not None:
-                ds = observables.append_observations(self.kept, ds)
-        if self.started_from is not None:  # provenance: the saved state it started from
-            ds.attrs["started_from"] = json.dumps(self.started_from)
-        if self.resumes:  # provenance: where a resume changed the config
-            ds.attrs["resumes"] = json.dumps(self.resumes)
-        return ds
-
-    def observation_count(self) -> int:
-        kept = 0 if self.kept is None else self.kept.sizes["time"]
-        return kept + len(self.observations)
 
     def write_status(self, state: str, **extra: Any) -> None:
         fields = {
@@ -580,7 +519,7 @@ class _Job:
             "start_time": self.start_time,
             "final_time": self.final_time,
             "seed": self.seed,
-            "observations": self.observation_count(),
+            "observations": self.observables.count,
             "frames": self.frames,
         }
         if self.started_from is not None:
@@ -591,7 +530,18 @@ class _Job:
         run_dir.write_status(self.out, state, fields, **extra)
 
 
-_NEVER = 2**62
+class _RunCheckpoint(CheckpointWriter):
+    """The run's checkpoint writer: flushes the other writers, writes checkpoint.ckpt, then
+    records it in status.json (`_Job.checkpoint_written`)."""
+
+    def __init__(self, job: _Job, flush_first: Sequence[Writer]) -> None:
+        trigger = Periodic(float(job.config.observe["checkpoint_every"]))
+        super().__init__(trigger, job.out / CHECKPOINT_FILE, flush_first)
+        self.job = job
+
+    def write(self, sim: Simulation) -> None:
+        super().write(sim)
+        self.job.checkpoint_written()
 
 
 class _Stop(Exception):
@@ -696,4 +646,4 @@ def _restart_seed(seed: int, step: int) -> int:
     return int.from_bytes(digest[:8], "little") % _TOML_SEED_LIMIT
 
 
-__all__ = ["RunDirectoryError", "RunInterrupted", "describe", "run"]
+__all__ = ["PopulationWarning", "RunDirectoryError", "RunInterrupted", "describe", "run"]

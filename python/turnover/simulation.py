@@ -1,15 +1,19 @@
 """One simulation: a Python handle on the Rust engine (`turnover._core.Engine`).
 
-The engine owns the state and the physics; this class converts arguments and results, runs in
-chunks so that Ctrl-C and a progress bar work, and writes checkpoints atomically.
+The engine owns the state and the physics; this class converts arguments and results, advances
+in chunks so that Ctrl-C, a progress bar and a run's writers act between them, and writes
+checkpoints atomically. It is the only module that touches the engine.
 """
 
 from __future__ import annotations
 
+import contextlib
+import math
 import operator
 import os
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -18,11 +22,19 @@ from turnover._atomic import atomic_write
 from turnover._core import CheckpointError, ConfigError
 from turnover._progress import RunProgress
 from turnover.config import Config
+from turnover.observation import Observation
 from turnover.state import Forces, State
 
-#: Steps per chunk of `run`, in time units: the engine releases the GIL for a chunk, and
-#: Ctrl-C and the progress bar act between chunks.
+if TYPE_CHECKING:
+    from turnover.writers import Writer
+
+#: Length of a chunk of `Simulation.advance`, in time units: the engine releases the GIL for
+#: a chunk, and Ctrl-C, the progress bar and callbacks act between chunks.
 CHUNK_TIME = 1.0
+
+#: `Simulation.run`'s `progress`: a bar (True), nothing (False), or a callable called after
+#: every chunk with the time reached and the cells present.
+Progress = bool | Callable[[float, int], None]
 
 
 class Simulation:
@@ -94,35 +106,89 @@ class Simulation:
         """
         return atomic_write(path, self._engine.checkpoint())
 
-    def run(self, until: float | None = None, progress: bool = False) -> None:
+    def run(
+        self,
+        until: float | None = None,
+        progress: Progress = False,
+        *,
+        writers: Iterable[Writer] = (),
+        before_chunk: Callable[[], None] | None = None,
+    ) -> None:
         """Advance to time `until` (default: the config's ``run.final_time``).
 
-        Runs in chunks of about one time unit; with `progress`, a progress bar (time reached,
+        Runs in chunks of about `CHUNK_TIME`; with `progress`, a progress bar (time reached,
         cells present, the time left estimated from node-steps) updates between chunks, or a
-        plain line about once a minute where stderr is not a terminal. Does nothing if
-        `until` is not later than the current time. Raises ConfigError (naming
-        ``run.final_time``) for an `until` the clock cannot reach, as the config would, and
-        SimulationError on a blow-up (NaN, or a node moving more than a node radius in one
-        step); the message names the step and the cell.
+        plain line about once a minute where stderr is not a terminal; a callable `progress`
+        is called instead, after every chunk, with the time reached and the cells present.
+
+        Each of `writers` (`turnover.writers.Writer`) writes, in the order given, after the
+        step that reaches each time of its trigger (`turnover.triggers`), up to and including
+        `until`; not at the current state. `before_chunk`, if given, is called before every
+        chunk: it may raise (e.g. to stop on a signal) and leaves the simulation at a step
+        reached, after the writes due there.
+
+        Does nothing if `until` is not later than the current time. Raises ConfigError
+        (naming ``run.final_time``) for an `until` the clock cannot reach, as the config
+        would, and SimulationError on a blow-up (NaN, or a node moving more than a node radius
+        in one step); the message names the step and the cell.
         """
-        engine = self._engine
         target = float(self.config.run["final_time"] if until is None else until)
-        total = engine.steps_until(target)
-        if total <= 0:
+        if self.steps_until(target) <= 0:
             return
         if until is not None:  # the engine's rules for a final time: finite, on the clock
             self.config.with_values({"run.final_time": target})
+        writers = list(writers)
+        with _progress(self, target, progress) as update:
+
+            def after_chunk(node_steps: int, steps_left: int) -> None:
+                update(node_steps)
+                if steps_left > 0 and before_chunk is not None:
+                    before_chunk()
+
+            while (steps := self.steps_until(target)) > 0:
+                due = [(writer, writer.trigger.next_time(self)) for writer in writers]
+                for writer, t in due:
+                    if math.isfinite(t):
+                        ahead = self.steps_until(t)
+                        if ahead == 0:
+                            raise ValueError(
+                                f"{writer.trigger!r}.next_time gave t = {t:g}, not after the "
+                                f"current step (t = {self.time:g})"
+                            )
+                        steps = min(steps, ahead)
+                if before_chunk is not None:
+                    before_chunk()
+                self.advance(steps, after_chunk)
+                for writer, t in due:
+                    if math.isfinite(t) and self.steps_until(t) == 0:
+                        writer.write(self)
+
+    def advance(self, steps: int, callback: Callable[[int, int], None] | None = None) -> None:
+        """Take `steps` time steps, in chunks of about `CHUNK_TIME` (the engine releases the
+        GIL for a chunk).
+
+        After each chunk, ``callback(node_steps, steps_left)`` is called with the chunk's
+        node-steps (2 x cells x steps, the measure of its cost) and the steps still to take;
+        an exception in it stops the advance there. Raises SimulationError on a blow-up, as
+        `run`.
+        """
+        steps = operator.index(steps)
+        if steps < 0:
+            raise ValueError(f"steps = {steps}: must be >= 0")
+        engine = self._engine
         chunk = max(1, round(CHUNK_TIME / engine.dt))
-        node_steps = 0
-        with RunProgress(engine.time, target, enabled=progress) as bar:
-            done = 0
-            while done < total:
-                k = min(chunk, total - done)
-                cells = engine.cell_count
-                engine.advance(k)
-                done += k
-                node_steps += 2 * cells * k
-                bar.update(engine.time, engine.cell_count, total - done, node_steps)
+        while steps > 0:
+            k = min(chunk, steps)
+            cells = engine.cell_count
+            engine.advance(k)
+            steps -= k
+            if callback is not None:
+                callback(2 * cells * k, steps)
+
+    def steps_until(self, time: float) -> int:
+        """Steps from now to reach time `time`: the first step whose time is within 1e-6 dt
+        of `time` or past it; 0 once that step is reached."""
+        return self._engine.steps_until(time)
 
     def state(self) -> State:
         """The cells present now (alive, and dead until removal), as numpy arrays."""
@@ -137,15 +203,12 @@ class Simulation:
         """Forces of the current state, without stepping."""
         return Forces(**self._engine.forces())
 
-    def observe(self) -> dict[str, Any]:
-        """What the paper measures, of the current state, as a dict of sums.
-
-        The counts ``alive``, ``dead`` and ``interacting`` (alive plus dead with
-        S >= effective_removal_threshold) are arrays of shape ``(n_clones,)``, one entry per
-        clone. The other keys (backbone-force sums, virial tensors, and per-annulus sums in the
-        disk) are listed in `turnover._core.Engine.observe`; docs/output.md defines the
-        observables the run directory derives from them."""
-        return self._engine.observe()
+    def observe(self) -> Observation:
+        """What the paper measures, of the current state, as sums over cells
+        (`turnover.Observation`: counts, backbone-force sums, virial tensors and, in the
+        disk, sums per annulus); docs/output.md defines the observables that the run
+        directory forms from them."""
+        return Observation._from_engine(self._engine.observe())
 
     @property
     def time(self) -> float:
@@ -182,6 +245,28 @@ class Simulation:
             f"Simulation(t={self.time:g}, step={self.step}, cells={self.cell_count}, "
             f"seed={self.seed}, geometry={self._engine.config()['geometry']!r})"
         )
+
+
+@contextlib.contextmanager
+def _progress(
+    sim: Simulation, target: float, progress: Progress
+) -> Iterator[Callable[[int], None]]:
+    """An update(node_steps) to call after each chunk of a run to `target`: a bar on a
+    terminal, a plain line a minute otherwise (`turnover._progress`), with the time left
+    estimated from node-steps; a callable `progress` instead."""
+    if callable(progress):
+        yield lambda node_steps: progress(sim.time, sim.cell_count)
+        return
+    done = 0
+    enabled = bool(progress) and sim.steps_until(target) > 0
+    with RunProgress(sim.time, target, enabled=enabled) as bar:
+
+        def update(node_steps: int) -> None:
+            nonlocal done
+            done += node_steps
+            bar.update(sim.time, sim.cell_count, sim.steps_until(target), done)
+
+        yield update
 
 
 def _as_config(config: Any) -> Config:

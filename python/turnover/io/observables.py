@@ -1,11 +1,11 @@
 """The observables of one run as one xarray Dataset, written to netCDF-4/HDF5 (h5netcdf).
 
-`observations_to_dataset` turns the sums that `Simulation.observe()` returns (one dict per
-observation time) into the quantities the paper analyses: counts and fitness
-per clone, active density, the two pressure measures (mean backbone force F_int and the virial)
-with the stress tensors, and in the disk the same per equal-area annulus and per named region.
-Ratios are formed here, from the engine's sums, and nowhere else; a ratio with a zero
-denominator (no cells of that kind) is NaN.
+`observations_to_dataset` turns the sums that `Simulation.observe()` returns (one
+`turnover.Observation` per observation time) into the quantities the paper analyses: counts
+and fitness per clone, active density, the two pressure measures (mean backbone force F_int
+and the virial) with the stress tensors, and in the disk the same per equal-area annulus and
+per named region. Ratios are formed here, from the engine's sums, and nowhere else; a ratio
+with a zero denominator (no cells of that kind) is NaN.
 
 Units: length = node diameter (R = 0.5), time = the paper's time unit (k_death = 0.01), force
 = the unit fixed by the Hertz prefactor K = 100 (docs/model.md, Units). `docs/output.md`
@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,7 @@ import xarray as xr
 from turnover._atomic import atomic_path
 from turnover._provenance import __version__, git_commit, now
 from turnover.config import Config
+from turnover.observation import Observation
 
 #: Version of the layout of observables.nc: bumped when a variable is renamed, removed or
 #: changes meaning (new variables do not bump it).
@@ -38,13 +39,14 @@ ENGINE = "h5netcdf"
 
 
 def observations_to_dataset(
-    observations: Sequence[Mapping[str, Any]],
+    observations: Sequence[Observation],
     config: Config,
     *,
     seed: int,
     created: str | None = None,
 ) -> xr.Dataset:
-    """One Dataset from observe() dicts of one run, in time order (at least one).
+    """One Dataset from the observations (`Simulation.observe()`) of one run, in time order
+    (at least one).
 
     Dimensions ``time``, ``clone``, ``i``/``j`` (tensor components x, y), and in the disk
     ``annulus`` and ``region``. Attributes: the resolved config (TOML text), the seed, the
@@ -61,20 +63,18 @@ def observations_to_dataset(
     pressure_units = FORCE if d == 1 else f"{FORCE}/{LENGTH}"
     clones = config.clones
 
-    def stack(key: str, dtype: type[np.generic]) -> np.ndarray:
-        return np.stack([np.asarray(o[key], dtype=dtype) for o in obs])
-
-    time = stack("time", np.float64)
-    alive = stack("alive", np.int64)
-    dead = stack("dead", np.int64)
+    time = _stack([o.time for o in obs], np.float64)
+    alive = _stack([o.alive for o in obs], np.int64)
+    dead = _stack([o.dead for o in obs], np.int64)
     total = alive + dead
-    interacting = stack("interacting", np.int64)
-    force_alive = stack("backbone_force_alive", np.float64)
-    force_dead = stack("backbone_force_dead", np.float64)
-    virial_contact = stack("virial_contact", np.float64)
-    virial_backbone = stack("virial_backbone", np.float64)
+    interacting = _stack([o.interacting for o in obs], np.int64)
+    force_alive = _stack([o.backbone_force_alive for o in obs], np.float64)
+    force_dead = _stack([o.backbone_force_dead for o in obs], np.float64)
+    virial_contact = _stack([o.virial_contact for o in obs], np.float64)
+    virial_backbone = _stack([o.virial_backbone for o in obs], np.float64)
     virial = virial_contact + virial_backbone
-    contacts = stack("contacts", np.int64)  # (time, clone, clone_other), symmetric
+    # (time, clone, clone_other), symmetric
+    contacts = _stack([o.contacts for o in obs], np.int64)
     all_contacts = np.triu(contacts).sum(axis=(1, 2))
     unlike = all_contacts - np.trace(contacts, axis1=1, axis2=2)
     shares = _ratio(alive, alive.sum(axis=1, keepdims=True))
@@ -167,7 +167,11 @@ def observations_to_dataset(
     }
     coords: dict[str, Any] = {
         "time": ("time", time, {"units": TIME, "long_name": "simulation time t"}),
-        "step": ("time", stack("step", np.int64), {"units": "1", "long_name": "engine step"}),
+        "step": (
+            "time",
+            _stack([o.step for o in obs], np.int64),
+            {"units": "1", "long_name": "engine step"},
+        ),
         "clone": ("clone", [c["name"] for c in clones], {"long_name": "clone name"}),
         "degradation_factor": (
             "clone",
@@ -182,13 +186,13 @@ def observations_to_dataset(
         radius = config.domain.wall_radius
         variables["wall_force_per_length"] = (
             ("time",),
-            stack("wall_force", np.float64) / (2 * math.pi * radius),
+            _stack([o.wall_force for o in obs], np.float64) / (2 * math.pi * radius),
             f"{FORCE}/{LENGTH}",
             "sum of |F_wall| over nodes per wall length 2 pi R_c",
         )
         variables["virial_wall"] = (
             tij,
-            stack("virial_wall", np.float64),
+            _stack([o.virial_wall for o in obs], np.float64),
             f"{FORCE}*{LENGTH}",
             "wall virial: sum of x (x) F_wall over nodes",
         )
@@ -219,7 +223,7 @@ def observations_to_dataset(
 def _add_annuli(
     variables: dict[str, tuple[tuple[str, ...], np.ndarray, str, str]],
     coords: dict[str, Any],
-    obs: list[Mapping[str, Any]],
+    obs: list[Observation],
     config: Config,
     per_length: str,
     pressure_units: str,
@@ -227,7 +231,10 @@ def _add_annuli(
     """Per equal-area annulus k and per named region (a set of annuli; sums are added over
     the region's annuli before dividing). Annulus areas are pi (r_{k+1}^2 - r_k^2), the
     outermost one up to R_c, although that annulus also holds cell parts pressed past it."""
-    edges = np.asarray(obs[0]["annulus_edges"], dtype=np.float64)
+    per_annulus = [o.annuli for o in obs]
+    if any(a is None for a in per_annulus):
+        raise ValueError("an observation of a disk run holds no annulus sums")
+    edges = np.asarray(per_annulus[0].edges, dtype=np.float64)
     area = math.pi * (edges[1:] ** 2 - edges[:-1] ** 2)
     n_a = area.shape[0]
     regions = config.observe["regions"]
@@ -267,19 +274,16 @@ def _add_annuli(
         ),
     )
 
-    def stack(key: str) -> np.ndarray:
-        return np.stack([np.asarray(o[key], dtype=np.float64) for o in obs])
-
-    alive = stack("annulus_alive")  # (time, annulus, clone)
-    dead = stack("annulus_dead")
+    alive = _stack([a.alive for a in per_annulus], np.float64)  # (time, annulus, clone)
+    dead = _stack([a.dead for a in per_annulus], np.float64)
     sums = {
         "alive": alive,
         "dead": dead,
         "total": alive + dead,
-        "virial": stack("annulus_virial"),  # (time, annulus)
-        "force": stack("annulus_backbone_force_alive"),
-        "nematic": stack("annulus_nematic"),
-        "weight": stack("annulus_weight"),
+        "virial": _stack([a.virial for a in per_annulus], np.float64),  # (time, annulus)
+        "force": _stack([a.backbone_force_alive for a in per_annulus], np.float64),
+        "nematic": _stack([a.nematic for a in per_annulus], np.float64),
+        "weight": _stack([a.weight for a in per_annulus], np.float64),
         "area": area,
     }
     for dim, s in (("annulus", sums), ("region", _region_sums(sums, member))):
@@ -338,6 +342,11 @@ def _add_annuli(
                 ),
             }
         )
+
+
+def _stack(values: Sequence[Any], dtype: type[np.generic]) -> np.ndarray:
+    """One array over time from one field of each observation."""
+    return np.stack([np.asarray(v, dtype=dtype) for v in values])
 
 
 def _region_sums(sums: dict[str, np.ndarray], member: np.ndarray) -> dict[str, np.ndarray]:
