@@ -113,3 +113,45 @@ def test_homeostatic_density_and_pressure_match_the_validated_values(e):
         z = (mean - reference) / np.hypot(error, reference_error)
         found = f"{name} = {mean:.4f} +- {error:.4f}, validated {reference}"
         assert abs(z) < 2.0, f"E = {e}: {found} (z = {z:+.2f})"
+
+
+def clone_counts(cfg: Config, seed: int, start: float, samples: int) -> dict[str, np.ndarray]:
+    """Per-clone alive and interacting counts, once per time unit from `start` on."""
+    sim = Simulation(cfg, seed=seed)
+    sim.run(until=start)
+    n_clones = len(cfg.clones)
+    alive, interacting = np.empty((samples, n_clones)), np.empty((samples, n_clones))
+    for k in range(samples):
+        sim.run(until=start + k + 1)
+        counts = sim.observe()
+        alive[k], interacting[k] = counts.alive, counts.interacting
+    return {"alive": alive, "interacting": interacting}
+
+
+def test_each_clone_obeys_littles_law_with_its_own_death_rate():
+    """Two clones with death rates 0.01 and 0.03 in one ring, observed during t < 0, where
+    every newborn gets a random label so that both persist: each clone's alive/interacting
+    ratio is 1/(1 + k_death/k_deg(E)) with its own k_death (Little's law per clone: its
+    dead cells are its death flux k_death N_alive times their interacting time 1/k_deg)."""
+    cfg = Config(
+        geometry={"kind": "periodic-1d", "length": 200.0},
+        clones=[
+            {"name": "slow", "degradation_factor": 0.0},
+            {"name": "fast", "degradation_factor": 0.0, "death_rate": 0.03},
+        ],
+        dt=2e-3,
+        run={"equilibration_time": 1700.0, "final_time": 0.0},
+    )
+    rates = [p["death_rate"] for p in cfg.clone_parameters()]
+    assert rates == [0.01, 0.03]
+    counts = clone_counts(cfg, seed=3, start=-1500.0, samples=1500)
+    for k, rate in enumerate(rates):
+        per_clone = {key: v[:, k] for key, v in counts.items()}
+        ratio, error = active_fraction(per_clone, block=50)
+        theory = 1.0 / (1.0 + rate / degradation_rate(0.0))
+        assert error < 0.01, f"clone {k}: error bar {error:.4f} too wide"
+        assert abs(ratio - theory) < 3 * error, (
+            f"clone {k} (k_death = {rate}): {ratio:.5f} +- {error:.5f}, theory {theory:.5f}"
+        )
+    # the clones differ: 0.9174 against 0.7874 is many error bars apart
+    assert 1.0 / (1.0 + 0.01 / 0.1111) - 1.0 / (1.0 + 0.03 / 0.1111) > 0.1

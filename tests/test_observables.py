@@ -325,3 +325,33 @@ def test_interface_and_mixing_follow_the_contact_counts(disk_run):
     total = int(np.triu(obs[-1].contacts).sum())
     assert total > 200
     assert float(ds.contact_mixing[-1]) == pytest.approx(1.0, abs=4 / np.sqrt(total))
+
+
+def test_motile_cells_give_their_speed_and_polar_order_and_passive_cells_no_fitness():
+    """Three isolated cells: two of a motile clone with f_a = 0.4 at isotropic mobilities
+    mu_par = mu_perp = 1/2 (speed mu0 f_a / 2 = 0.2 whatever the polarity), their polarities
+    at 0 and pi/2 (polar order |(1, 1)| / 2 = 1/sqrt 2); one of a passive clone, which has no
+    share of the fitness (docs/model.md, Cell types and Motility)."""
+    cfg = Config(
+        geometry={"kind": "periodic-2d", "size": [20.0, 20.0]},
+        clones=[
+            {"name": "M", "degradation_factor": 0.0, "self_propulsion": 0.4},
+            {"name": "P", "degradation_factor": 0.0, "growth_rate": 0.0, "death_rate": 0.0},
+        ],
+        model={"lifecycle": False},
+    )
+    state = State(
+        clone=[0, 0, 1],
+        center=[[3.0, 3.0], [10.0, 10.0], [16.0, 4.0]],
+        angle=[0.3, 1.0, 0.0],
+        separation=[0.5, 0.5, 0.5],
+        growth_progress=[0.5, 0.5, 0.5],
+        polarity=[0.0, math.pi / 2, 1.0],
+    )
+    ds = observations_to_dataset([Simulation.from_state(cfg, state).observe()], cfg, seed=1)
+    assert float(ds.mean_speed[0, 0]) == pytest.approx(0.2, rel=1e-12)
+    assert float(ds.mean_speed[0, 1]) == 0.0
+    assert float(ds.polar_order[0, 0]) == pytest.approx(1 / math.sqrt(2), rel=1e-12)
+    assert float(ds.polar_order[0, 1]) == pytest.approx(1.0, rel=1e-12)
+    assert float(ds.fitness[0, 0]) == 1.0
+    assert np.isnan(ds.fitness[0, 1])

@@ -145,14 +145,9 @@ class Engine:
         (contact + wall) force per node, backbone_force (n,) F_int (positive = compressed)."""
 
     def observe(self) -> dict[str, Any]:
-        """What the paper measures, of the current state (docs/output.md), as sums:
-        time (float), step (int); per clone (n_clones,): alive, dead, interacting (int64; alive
-        + dead with S >= effective_removal_threshold), backbone_force_alive, backbone_force_dead
-        (float64: sums of F_int); (2, 2) tensors virial_contact (sum over contacting node pairs
-        of r (x) F), virial_backbone (sum of b f_s e (x) e), virial_wall (sum of x (x) F_wall);
-        wall_force (sum of |F_wall|); contacts (n_clones, n_clones) int64, contacting node pairs
-        between alive cells by clone (symmetric; a pair of one clone counted once). In the
-        disk also: annulus_edges (n_a + 1,), and per annulus
-        (n_a,) or (n_a, n_clones): annulus_alive, annulus_dead (area-weighted counts),
-        annulus_virial (area-weighted virial shares), annulus_backbone_force_alive,
-        annulus_nematic (sum of w phi), annulus_weight (sum of w)."""
+        """The sums of `turnover.Observation` for the current state, as a dict keyed by its
+        field names (time, step, alive, dead, interacting, backbone_force_alive,
+        backbone_force_dead, virial_contact, virial_backbone, virial_wall, wall_force,
+        contacts, speed, polarity); in the disk also ``annulus_<field>`` for each field of
+        `turnover.observation.AnnulusSums`. Shapes and units are documented on
+        `turnover.Observation`; `Simulation.observe` does the conversion."""

@@ -127,7 +127,7 @@ class Config:
         clone's own value where its table gives one, ``[model]``'s otherwise
         (docs/model.md, Cell types). Keys: growth_rate, growth_steepness, stall_force,
         growth_rate_noise, death_rate, degradation_time, mobility_scale, self_propulsion,
-        rotational_diffusion."""
+        rotational_diffusion, and ``passive`` (growth_rate and death_rate both 0)."""
         return _core.clone_parameters(self._data)
 
     def competing_clones(self) -> list[str]:
@@ -138,7 +138,7 @@ class Config:
         return [
             clone["name"]
             for clone, params in zip(self._data["clones"], self.clone_parameters(), strict=True)
-            if not (params["growth_rate"] == 0.0 and params["death_rate"] == 0.0)
+            if not params["passive"]
         ]
 
     def clone_index(self, name: str) -> int:

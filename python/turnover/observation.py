@@ -99,11 +99,6 @@ class Observation:
         the field names (the annulus sums prefixed ``annulus_``): the one place that reads
         it."""
         values = {f.name: data[f.name] for f in dataclasses.fields(cls) if f.name in data}
-        n_clones = len(data["alive"])
-        # until the engine provides it
-        values.setdefault("speed", np.zeros(n_clones))
-        # until the engine provides it
-        values.setdefault("polarity", np.zeros((n_clones, 2)))
         if "annulus_edges" in data:
             values["annuli"] = AnnulusSums(
                 **{f.name: data[f"annulus_{f.name}"] for f in dataclasses.fields(AnnulusSums)}

@@ -147,11 +147,18 @@ fn parse_config_toml<'py>(py: Python<'py>, text: &str, source: &str) -> PyResult
 }
 
 /// The resolved cell parameters of each clone (its own values, `[model]`'s otherwise), in the
-/// order of `clones`.
+/// order of `clones`, each with `passive` (`CellParams::is_passive`).
 #[pyfunction]
 fn clone_parameters<'py>(py: Python<'py>, data: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     let params = parse_config(data)?.clone_params();
-    let value = toml::Value::try_from(&params).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let mut value = toml::Value::try_from(&params).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    if let toml::Value::Array(tables) = &mut value {
+        for (table, p) in tables.iter_mut().zip(&params) {
+            if let toml::Value::Table(t) = table {
+                t.insert("passive".into(), toml::Value::Boolean(p.is_passive()));
+            }
+        }
+    }
     from_toml(py, &value)
 }
 

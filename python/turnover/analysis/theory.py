@@ -64,6 +64,8 @@ def model_parameters(
         return default_config()["model"]
     model = config.model
     per_clone = config.clone_parameters()
+    for params in per_clone:
+        del params["passive"]  # a property of the clone, not a model parameter
     if clone is not None:
         index = clone if isinstance(clone, int) else config.clone_index(clone)
         model.update(per_clone[index])

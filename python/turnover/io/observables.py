@@ -38,6 +38,15 @@ FORCE = "force unit"
 ENGINE = "h5netcdf"
 
 
+def competing_share(counts: np.ndarray, config: Config) -> np.ndarray:
+    """Each clone's share of `counts` (clone on the last axis) over the competing clones; NaN
+    for a passive clone (docs/model.md, Cell types). Without passive clones: N_k / sum N."""
+    competing = np.array([not p["passive"] for p in config.clone_parameters()])
+    denominator = counts[..., competing].sum(axis=-1, keepdims=True)
+    share = _ratio(counts, denominator)
+    return np.where(competing, share, np.nan)
+
+
 def observations_to_dataset(
     observations: Sequence[Observation],
     config: Config,
@@ -78,6 +87,8 @@ def observations_to_dataset(
     all_contacts = np.triu(contacts).sum(axis=(1, 2))
     unlike = all_contacts - np.trace(contacts, axis1=1, axis2=2)
     shares = _ratio(alive, alive.sum(axis=1, keepdims=True))
+    speed = _stack([o.speed for o in obs], np.float64)
+    polarity = _stack([o.polarity for o in obs], np.float64)  # (time, clone, xy)
 
     tc, tij = ("time", "clone"), ("time", "i", "j")
     variables: dict[str, tuple[tuple[str, ...], np.ndarray, str, str]] = {
@@ -92,9 +103,22 @@ def observations_to_dataset(
         ),
         "fitness": (
             tc,
-            _ratio(total, total.sum(axis=1, keepdims=True)),
+            competing_share(total, config),
             "1",
-            "share of the cells present, N_clone / N^t",
+            "share of the cells present, N_clone / N^t, over the competing clones "
+            "(NaN for a passive clone)",
+        ),
+        "mean_speed": (
+            tc,
+            _ratio(speed, alive),
+            f"{LENGTH}/{TIME}",
+            "mean centre speed |dc/dt| of the alive cells of the clone",
+        ),
+        "polar_order": (
+            tc,
+            _ratio(np.hypot(polarity[..., 0], polarity[..., 1]), alive),
+            "1",
+            "polar order |sum of (cos theta, sin theta)| / N_alive of the clone's polarity",
         ),
         "active_density": (
             ("time",),
@@ -311,9 +335,10 @@ def _add_annuli(
                 ),
                 f"{dim}_fitness": (
                     tc,
-                    _ratio(s["total"], s["total"].sum(axis=2, keepdims=True)),
+                    competing_share(s["total"], config),
                     "1",
-                    f"local fitness: the clone's share of the area-weighted cells in the {dim}",
+                    f"local fitness: the clone's share of the area-weighted cells in the {dim}"
+                    " (over the competing clones; NaN for a passive clone)",
                 ),
                 f"{dim}_active_density": (
                     t,
