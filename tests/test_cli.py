@@ -303,7 +303,7 @@ def test_info_describes_the_run_directory(cli_run):
     assert f"{out}: turnover run directory" in text
     for line in [
         "status          finished",
-        "geometry        periodic-2d, 8 x 8",
+        "geometry        periodic-2d, 8 x 8 (area 64)",
         "clones          H (E = 20), L (E = 0)",
         "seed            4",
         "time            from -10 to 10, checkpoint at t = 10",
@@ -314,6 +314,28 @@ def test_info_describes_the_run_directory(cli_run):
         assert line in text, line
     for name in ("config.toml", "observables.nc", "trajectory.gsd", "checkpoint.ckpt"):
         assert re.search(rf"{re.escape(name)} +\d+(\.\d)? k?B", text), name
+
+
+@pytest.mark.parametrize(
+    ("geometry", "text"),
+    [
+        ({"kind": "periodic-1d", "length": 120.0}, "periodic-1d, length 120"),
+        ({"kind": "periodic-2d", "size": [8.0, 12.5]}, "periodic-2d, 8 x 12.5 (area 100)"),
+        ({"kind": "disk", "radius": 25.0}, "disk, radius 25 (area 1963.5)"),
+    ],
+)
+def test_info_describes_the_geometry_as_the_engine_does(geometry, text):
+    """The geometry line is the engine's description of the domain (Config.domain), not a
+    second one derived from the geometry's fields."""
+    from turnover.cli import format_info
+
+    cfg = turnover.Config(geometry=geometry, clones=[{"name": "A", "degradation_factor": 0.0}])
+    assert repr(cfg.domain).startswith(f"Domain({text.split(' (')[0]})")
+    status = {"state": "finished", "time": 10.0, "seed": 1, "start_time": -10.0}
+    status |= {"final_time": 10.0, "turnover_version": "x", "git_commit": "y"}
+    info = {"status": status, "config": cfg, "in_use": False, "observations": None}
+    info |= {"frames": None, "problems": [], "files": {}}
+    assert f"  geometry        {text}\n" in format_info(Path("out"), info)
 
 
 #: One clone in the BLOWING_UP box with dt = 0.1: it fails within its two time units.

@@ -192,10 +192,8 @@ def run_command(
         # said even with --quiet: a mistyped DIR would otherwise cost a whole run unnoticed
         what = "no such directory" if not out.exists() else "the directory is empty"
         click.echo(f"nothing to resume in {out} ({what}): starting a new run", err=True)
-    again = " ".join([str(config_path), *(f"--set {item}" for item in overrides)])
-    if start_from is not None:
-        again += f" --from {start_from}"
-    with _one_line_errors(out, hint=f"continue with: turnover run {again} --out {out} --resume"):
+    origin = [] if start_from is None else [f"--from {start_from}"]
+    with _one_line_errors(out, hint=_resume_hint("run", config_path, overrides, origin, out)):
         config: Any = config_path
         if overrides:
             base = Config.from_toml(config_path)
@@ -246,13 +244,7 @@ def info(out: Path) -> None:
 
 @main.command("plot", short_help="Draw fitness, counts and the last frame of one run.")
 @click.argument("run_dir", metavar="RUN_DIR", type=click.Path(path_type=Path))
-@click.option(
-    "--out",
-    "out",
-    default=None,
-    type=click.Path(file_okay=False, path_type=Path),
-    help="Directory for the PNGs (default: RUN_DIR/plots).",
-)
+@_out_option("Directory for the PNGs (default: RUN_DIR/plots).", required=False)
 @click.option("--show", is_flag=True, help="Also open the figures in a window (needs a display).")
 def plot_command(run_dir: Path, out: Path | None, show: bool) -> None:
     """A quick look at the run directory RUN_DIR: fitness.png (each clone's share over time),
@@ -361,10 +353,9 @@ def sweep_command(
         return
     if out is None:
         raise click.UsageError("Missing option '--out' (needed except with --dry-run).")
-    again = " ".join([str(study_path), *(f"--set {item}" for item in overrides)])
-    if scale is not None:
-        again += f" --scale {scale}"
-    hint = f"continue with: turnover sweep {again} --out {out} --resume"
+    hint = _resume_hint(
+        "sweep", study_path, overrides, [] if scale is None else [f"--scale {scale}"], out
+    )
     with _one_line_errors(out, hint=hint):
         study: Any = study_path
         if overrides:
@@ -415,13 +406,7 @@ def format_study_info(out: Path, info: dict[str, Any]) -> str:
 def format_info(out: Path, info: dict[str, Any]) -> str:
     """The text of `turnover info`."""
     status, cfg = info["status"], info["config"]
-    g = cfg.geometry
-    if g["kind"] == "periodic-1d":
-        geometry = f"periodic-1d, length {g['length']:g}"
-    elif g["kind"] == "periodic-2d":
-        geometry = f"periodic-2d, {g['size'][0]:g} x {g['size'][1]:g}"
-    else:
-        geometry = f"disk, radius {g['radius']:g}"
+    geometry = _describe_domain(cfg.domain)
     clones = ", ".join(f"{c['name']} (E = {c['degradation_factor']:g})" for c in cfg.clones)
     state = status["state"]
     if state == "running" and not info["in_use"]:
@@ -469,12 +454,28 @@ def format_info(out: Path, info: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
+def _describe_domain(domain: Any) -> str:
+    """The engine's own description of a domain (``repr``: ``Domain(disk, radius 25)``)
+    without its wrapper, and a 2D domain's area: ``disk, radius 25 (area 1963.5)``."""
+    text = repr(domain).removeprefix("Domain(").removesuffix(")")
+    return text if domain.dimension == 1 else f"{text} (area {domain.measure:g})"
+
+
 def _size(n: int) -> str:
     for unit in ("B", "kB", "MB", "GB"):
         if n < 1000 or unit == "GB":
             return f"{n} {unit}" if unit == "B" else f"{n:.1f} {unit}"
         n /= 1000
     raise AssertionError("unreachable")
+
+
+def _resume_hint(
+    command: str, source: Path, overrides: tuple[str, ...], options: list[str], out: Path
+) -> str:
+    """The command line that continues an interrupted `turnover run` or `turnover sweep`:
+    the same source file, --set values and `options`, with --resume."""
+    words = ["turnover", command, str(source), *(f"--set {item}" for item in overrides)]
+    return f"continue with: {' '.join([*words, *options])} --out {out} --resume"
 
 
 class _one_line_errors:
