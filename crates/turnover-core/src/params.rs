@@ -108,67 +108,64 @@ impl Geometry {
     }
 }
 
-/// A clone: its degradation factor E and, optionally, its own cell parameters; an omitted one
-/// follows `[model]` (docs/model.md, Cell types).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CloneSpec {
-    pub name: String,
-    /// E of S(E, g_deg); +inf and -inf are the limits of docs/model.md, Degradation.
-    pub degradation_factor: f64,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub growth_rate: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub growth_steepness: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stall_force: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub growth_rate_noise: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub death_rate: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub degradation_time: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mobility_scale: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub self_propulsion: Option<f64>,
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub rotational_diffusion: Option<f64>,
-}
-
-impl CloneSpec {
-    /// A clone defined by E alone (every cell parameter from `[model]`).
-    pub fn new(name: impl Into<String>, degradation_factor: f64) -> Self {
-        CloneSpec {
-            name: name.into(),
-            degradation_factor,
-            growth_rate: None,
-            growth_steepness: None,
-            stall_force: None,
-            growth_rate_noise: None,
-            death_rate: None,
-            degradation_time: None,
-            mobility_scale: None,
-            self_propulsion: None,
-            rotational_diffusion: None,
+/// The cell parameters a clone may set for itself (docs/model.md, Cell types), listed once:
+/// each becomes an optional field of `CloneSpec`, a field of the resolved `CellParams`, and a
+/// line of their resolution against `[model]`'s field of the same name.
+macro_rules! cell_parameters {
+    ($($name:ident),* $(,)?) => {
+        /// A clone: its degradation factor E and, optionally, its own cell parameters; an
+        /// omitted one follows `[model]` (docs/model.md, Cell types).
+        #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+        #[serde(deny_unknown_fields)]
+        pub struct CloneSpec {
+            pub name: String,
+            /// E of S(E, g_deg); +inf and -inf are the limits of docs/model.md, Degradation.
+            pub degradation_factor: f64,
+            $(
+                #[serde(default, skip_serializing_if = "Option::is_none")]
+                pub $name: Option<f64>,
+            )*
         }
-    }
+
+        impl CloneSpec {
+            /// A clone defined by E alone (every cell parameter from `[model]`).
+            pub fn new(name: impl Into<String>, degradation_factor: f64) -> Self {
+                CloneSpec { name: name.into(), degradation_factor, $($name: None,)* }
+            }
+
+            /// This clone's parameters: its own where given, `model`'s otherwise.
+            fn resolve(&self, model: &CellParams) -> CellParams {
+                CellParams { $($name: self.$name.unwrap_or(model.$name),)* }
+            }
+        }
+
+        /// The cell parameters of one clone after resolution (the meaning of each field is
+        /// that of `ModelParams`' field of the same name).
+        #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+        pub struct CellParams {
+            $(pub $name: f64,)*
+        }
+
+        impl ModelParams {
+            /// The cell parameters of `[model]`, before any clone's overrides.
+            fn cell_params(&self) -> CellParams {
+                CellParams { $($name: self.$name,)* }
+            }
+        }
+    };
 }
 
-/// The cell parameters of one clone after resolution: the clone's own values where it gives
-/// them, `[model]`'s otherwise.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct CellParams {
-    pub growth_rate: f64,
-    pub growth_steepness: f64,
-    pub stall_force: f64,
-    pub growth_rate_noise: f64,
-    pub death_rate: f64,
-    pub degradation_time: f64,
-    pub mobility_scale: f64,
-    pub self_propulsion: f64,
-    pub rotational_diffusion: f64,
-}
+cell_parameters!(
+    growth_rate,
+    growth_steepness,
+    stall_force,
+    growth_rate_noise,
+    death_rate,
+    degradation_time,
+    mobility_scale,
+    self_propulsion,
+    rotational_diffusion,
+);
 
 impl CellParams {
     /// Passive cells never grow, divide or die (growth_rate = 0 and death_rate = 0); they are
@@ -307,21 +304,6 @@ impl ModelParams {
     /// K_w after resolution (defaults to K).
     pub fn wall_k(&self) -> f64 {
         self.wall_stiffness.unwrap_or(self.hertz_stiffness)
-    }
-
-    /// The cell parameters of `[model]`, before any clone's overrides.
-    fn cell_params(&self) -> CellParams {
-        CellParams {
-            growth_rate: self.growth_rate,
-            growth_steepness: self.growth_steepness,
-            stall_force: self.stall_force,
-            growth_rate_noise: self.growth_rate_noise,
-            death_rate: self.death_rate,
-            degradation_time: self.degradation_time,
-            mobility_scale: self.mobility_scale,
-            self_propulsion: self.self_propulsion,
-            rotational_diffusion: self.rotational_diffusion,
-        }
     }
 }
 
@@ -540,21 +522,8 @@ impl Config {
 
     /// The resolved cell parameters of each clone, in the order of `clones`.
     pub fn clone_params(&self) -> Vec<CellParams> {
-        let m = self.model.cell_params();
-        self.clones
-            .iter()
-            .map(|c| CellParams {
-                growth_rate: c.growth_rate.unwrap_or(m.growth_rate),
-                growth_steepness: c.growth_steepness.unwrap_or(m.growth_steepness),
-                stall_force: c.stall_force.unwrap_or(m.stall_force),
-                growth_rate_noise: c.growth_rate_noise.unwrap_or(m.growth_rate_noise),
-                death_rate: c.death_rate.unwrap_or(m.death_rate),
-                degradation_time: c.degradation_time.unwrap_or(m.degradation_time),
-                mobility_scale: c.mobility_scale.unwrap_or(m.mobility_scale),
-                self_propulsion: c.self_propulsion.unwrap_or(m.self_propulsion),
-                rotational_diffusion: c.rotational_diffusion.unwrap_or(m.rotational_diffusion),
-            })
-            .collect()
+        let model = self.model.cell_params();
+        self.clones.iter().map(|c| c.resolve(&model)).collect()
     }
 
     pub fn dimension(&self) -> usize {
