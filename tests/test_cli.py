@@ -82,6 +82,7 @@ FIGURES = (
     "fig6-pid",
     "coarsening",
 )
+CELL_TYPE_FIGURES = ("boundary-radial.png", "sweep-fitness.png", "sweep-mixing.png")
 
 
 def test_demo_runs_the_studies_and_draws_every_figure(tiny_demo):
@@ -97,7 +98,8 @@ def test_demo_runs_the_studies_and_draws_every_figure(tiny_demo):
     movie = next(figures.glob("movie-periodic-2d.*"))
     assert movie.stat().st_size > 10_000
     record = json.loads((figures / "figures.json").read_text())
-    assert record["skipped"] == []
+    # only the figures of the cell-type studies (soft confinement, parameter sweeps) are skipped
+    assert {s["item"] for s in record["skipped"]} == set(CELL_TYPE_FIGURES)
     assert record["turnover_version"] == turnover.__version__
     assert {Path(w["file"]).name for w in record["written"]} >= {f"{n}.png" for n in FIGURES}
     assert "not for quantitative claims" in result.output
@@ -182,9 +184,9 @@ def test_figures_shows_a_bar_with_a_total(tiny_demo, tmp_path):
     args = ["figures", *studies, "--out", str(tmp_path / "f"), "--pid-permutations", "5"]
     result = CliRunner().invoke(main, args)
     assert result.exit_code == 0, result.output
-    # 2 loads, 2 analyses, 9 figure steps, the PID of 2D and of the disk (whole, wall, bulk)
+    # 2 loads, 2 analyses, 12 figure steps, the PID of 2D and of the disk (whole, wall, bulk)
     assert "figures: 100%" in result.output
-    assert "17/17 steps" in result.output
+    assert "20/20 steps" in result.output
     assert not re.search(r"(?<![/\d])\d+ steps? \[", result.output)  # a count without a total
 
 

@@ -50,7 +50,9 @@ def clone_color(index: int) -> tuple[float, float, float]:
     return to_rgb(_PALETTE[index % len(_PALETTE)])
 
 
-def _clone_label(clone: dict[str, object]) -> str:
+def _clone_label(clone: dict[str, object], passive: bool = False) -> str:
+    if passive:
+        return f"{clone['name']} (passive)"
     e = float(clone["degradation_factor"])  # type: ignore[arg-type]
     e_text = "∞" if e == math.inf else "-∞" if e == -math.inf else f"{e:g}"
     return f"{clone['name']} (E = {e_text})"
@@ -70,17 +72,17 @@ def snapshot(
     bar; ``zoom_wall`` (disk) adds an inset magnifying a stretch of the wall. Lengths in node
     diameters. Returns `path`.
     """
-    geometry = config.geometry
-    kind = geometry["kind"]
+    domain = config.domain
+    kind = domain.kind
     if kind == "periodic-2d":
-        size = np.asarray(geometry["size"], dtype=np.float64)
+        size = np.asarray(domain.periods, dtype=np.float64)
         fig = Figure(figsize=(7.5, 0.5 + 6.5 * size[1] / size[0]))
         where = f"periodic box {size[0]:g} x {size[1]:g}"
     elif kind == "disk":
         fig = Figure(figsize=(7.5, 7.0))
-        where = f"disk of radius {float(geometry['radius']):g}"
+        where = f"disk of radius {domain.wall_radius:g}"
     elif kind == "periodic-1d":
-        length = float(geometry["length"])
+        length = domain.periods[0]
         rows, row_length, row_gap = _ring_rows(length, float(config.model["node_radius"]))
         fig = Figure(figsize=(12.0, 2.0 + 12.0 * rows * row_gap / row_length))
         where = f"ring of length {length:g}"
@@ -88,7 +90,7 @@ def snapshot(
         raise ValueError(f"unknown geometry kind {kind!r}")
     ax = fig.add_subplot()
     colorbar = draw_cells(ax, state, config, color_by=color_by, zoom_wall=zoom_wall)
-    if kind == "periodic-1d":
+    if domain.dimension == 1:
         ax.set_xlabel("position along the ring, from the row's start (node diameters)")
         ax.set_ylabel("row start")
     else:
@@ -113,9 +115,11 @@ def snapshot(
                 mfc=clone_color(k),
                 mec="0.3",
                 ms=8,
-                label=_clone_label(c),
+                label=_clone_label(c, bool(params["passive"])),
             )
-            for k, c in enumerate(config.clones)
+            for k, (c, params) in enumerate(
+                zip(config.clones, config.clone_parameters(), strict=True)
+            )
         ]
         handles.append(Patch(fc=_DEAD_TINT, ec="0.5", label="dead, shaded by S (grey: S = 0)"))
         ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=9)
@@ -145,7 +149,7 @@ def draw_cells(
     colours are `clone_color`).
     """
     radius = float(config.model["node_radius"])
-    geometry = config.geometry
+    domain = config.domain
     n = len(state)
     clone = state.clone
     if n and (clone.min() < 0 or clone.max() >= len(config.clones)):
@@ -159,13 +163,13 @@ def draw_cells(
     cell_faces, colorbar = _cell_faces(state, config, color_by)
     node_faces = np.repeat(cell_faces, 2, axis=0)
     node_alive = np.repeat(state.alive, 2)
-    kind = geometry["kind"]
+    kind = domain.kind
     if kind == "periodic-2d":
-        size = np.asarray(geometry["size"], dtype=np.float64)
+        size = np.asarray(domain.periods, dtype=np.float64)
         xy, index = _periodic_images(np.mod(xy, size), size, radius)
         node_faces, node_alive = node_faces[index], node_alive[index]
     elif kind == "periodic-1d":
-        length = float(geometry["length"])
+        length = domain.periods[0]
         rows, row_length, row_gap = _ring_rows(length, radius)
         x = np.mod(xy[:, 0], length)
         row = np.minimum((x // row_length).astype(np.int64), rows - 1)
@@ -181,7 +185,7 @@ def draw_cells(
         ax.set_xlim(0, size[0])
         ax.set_ylim(0, size[1])
     elif kind == "disk":
-        wall = float(geometry["radius"])
+        wall = float(domain.wall_radius)
         ax.add_patch(Circle((0, 0), wall, fill=False, lw=1.5, ec="0.2"))
         if zoom_wall:
             _wall_inset(ax, xy, node_faces, radius, wall)
@@ -219,8 +223,10 @@ def _cell_faces(
     faces = np.empty((n, 3))
     if color_by == "clone":
         e = np.array([float(c["degradation_factor"]) for c in config.clones])[state.clone]
+        # each clone's own T_deg (docs/model.md, Cell types)
+        t_deg = np.array([p["degradation_time"] for p in config.clone_parameters()])
         death = np.where(alive, np.nan, np.asarray(state.death_time, dtype=np.float64))
-        g = (state.time - death) / float(config.model["degradation_time"])
+        g = (state.time - death) / t_deg[state.clone]
         scale = np.where(alive, 1.0, degradation_scale(e, np.where(alive, 0.0, g)))
         base = np.array([clone_color(int(k)) for k in state.clone]).reshape(n, 3)
         faces[:] = scale[:, None] * base + (1 - scale[:, None]) * _DEAD_TINT
@@ -230,7 +236,7 @@ def _cell_faces(
     from matplotlib.colors import Normalize
 
     e_axis = np.stack([np.cos(state.angle), np.sin(state.angle)], axis=1).reshape(n, 2)
-    if config.geometry["kind"] == "disk":
+    if config.domain.wall_radius is not None:
         center = np.asarray(state.center, dtype=np.float64).reshape(n, 2)
         r_hat = center / np.maximum(np.linalg.norm(center, axis=1, keepdims=True), 1e-12)
         value = 2 * np.sum(r_hat * e_axis, axis=1) ** 2 - 1
@@ -394,8 +400,9 @@ def clone_counts(
 def run_figures(
     run_dir: str | os.PathLike[str], out: str | os.PathLike[str] | None = None
 ) -> list[Path]:
-    """A quick look at one run directory (`turnover plot`): ``fitness.png`` (each clone's
-    N_clone / N^t over time; runs with two or more clones), ``counts.png`` (alive and dead
+    """A quick look at one run directory (`turnover plot`): ``fitness.png`` (each competing
+    clone's N_clone / N^t over time, N^t over the competing clones, so a passive clone is
+    left out, docs/model.md, Cell types; runs with two or more), ``counts.png`` (alive and dead
     cells per clone over time) and ``last-frame.png`` (the last trajectory frame, or the last
     checkpoint's cells without a trajectory), written into `out` (default ``run_dir/plots``),
     replacing those three files. Reads saved files only. Returns the paths written."""
@@ -412,17 +419,20 @@ def run_figures(
         raise FileNotFoundError(f"{run_dir}: no {OBSERVABLES_FILE} yet (the run has not started)")
     ds = read_observables(run_dir / OBSERVABLES_FILE)
     names = [str(c["name"]) for c in config.clones]
+    competing = config.competing_clones()
+    # the generations axis needs one k_death: that of the competing clones where they share it
+    rates = {p["death_rate"] for p in config.clone_parameters() if not p["passive"]}
     times = ds["time"].values
     target.mkdir(parents=True, exist_ok=True)
     written = []
-    if len(names) > 1:
+    if len(competing) > 1:
         written.append(
             clone_fractions(
                 times,
-                ds["count_total"].values,
-                names,
+                ds["count_total"].sel(clone=competing).values,
+                competing,
                 target / "fitness.png",
-                death_rate=float(config.model["death_rate"]),
+                death_rate=rates.pop() if len(rates) == 1 else None,
             )
         )
     written.append(

@@ -13,15 +13,20 @@ PID reference docs/pid.md).
 * `pid_baselines`: permutation null, cluster bootstrap and bin sweep for a PID.
 * `homeostasis`: block averages, plateau detection, homeostatic rho_h and P_h with errors.
 * `competition`: ensemble fitness over time, final fitness, competition matrix, quadrants;
-  population shares over the competing clones (`competing_clones`, `competing_share`).
+  population shares and mixing over the competing clones (`competing_clones`,
+  `competing_share`, `competing_mixing`).
 * `ensemble`: ensemble mean and error, time averages of runs.
 * `tables`: per-E homeostatic values and per-pair fitness with the predictor differences.
-* `confinement`: radial profiles over the annuli, wall and bulk series, radial fitness.
+* `confinement`: radial profiles over the annuli, wall and bulk series, radial fitness; the
+  profiles of a rigid wall and of passive tissue over r / R_c (`boundary_profiles`).
+* `sweeps`: competition against a swept cell parameter (a clone's death rate, f_a, D_r): the
+  late-half fitness and mixing per state point.
 * `pid_time`: the PID samples of a study and the PID over time with null band and bin sweep.
 """
 
 from turnover.analysis.competition import (
     coarsening_series,
+    competing_mixing,
     competing_share,
     competition_matrix,
     final_fitness,
@@ -30,6 +35,8 @@ from turnover.analysis.competition import (
 )
 from turnover.analysis.confinement import (
     annulus_radius,
+    boundary_profiles,
+    colony_radius,
     most_paired_factors,
     radial_fitness_against_all,
     radial_profiles,
@@ -56,6 +63,14 @@ from turnover.analysis.pid_baselines import (
     pid_permutation_null,
 )
 from turnover.analysis.pid_time import pid_over_time, pid_samples
+from turnover.analysis.sweeps import (
+    is_cell_parameter,
+    late_start,
+    mixing_table,
+    motility_axes,
+    parameter_axes,
+    sweep_fitness_table,
+)
 from turnover.analysis.tables import (
     homeostasis_table,
     pair_table,
@@ -81,8 +96,11 @@ __all__ = [
     "annulus_radius",
     "bayesian_blocks_edges",
     "block_average",
+    "boundary_profiles",
     "coarsening_series",
+    "colony_radius",
     "competing_clones",
+    "competing_mixing",
     "competing_share",
     "competition_matrix",
     "degradation_rate",
@@ -94,10 +112,15 @@ __all__ = [
     "generations",
     "homeostasis_table",
     "homeostatic_values",
+    "is_cell_parameter",
+    "late_start",
+    "mixing_table",
     "model_parameters",
     "most_paired_factors",
+    "motility_axes",
     "neighbouring_bins",
     "pair_table",
+    "parameter_axes",
     "pid",
     "pid_bin_sweep",
     "pid_bootstrap",
@@ -116,5 +139,6 @@ __all__ = [
     "region_fitness_series",
     "regional_columns",
     "stored_config",
+    "sweep_fitness_table",
     "time_average",
 ]

@@ -11,6 +11,8 @@ adds the dimensions ``point`` (one per pair, coordinates ``E_H`` and ``E_L``) an
 * `competition_matrix`: final fitness arranged by (E_H, E_L) (paper Fig. 3a,b).
 * `quadrant_counts`: how many pairs fall in each quadrant of fitness against the difference of a
   homeostatic predictor, Delta rho_h or Delta P_h (paper Fig. 3e,f).
+* `competing_mixing`: the interface length per cell and the contact mixing of the competing
+  clones (a passive clone's contacts left out).
 * `coarsening_series`: the interface length per cell and the contact mixing over time, over all
   runs of a study.
 
@@ -28,6 +30,7 @@ from turnover.analysis.homeostasis import competing_clones
 
 __all__ = [
     "coarsening_series",
+    "competing_mixing",
     "competing_share",
     "competition_matrix",
     "final_fitness",
@@ -225,11 +228,65 @@ def quadrant_counts(
     )
 
 
+def competing_mixing(ds: xr.Dataset, clones: list[str] | None = None) -> xr.Dataset:
+    r"""The interface length per cell and the contact mixing of the competing clones (or of
+    `clones`).
+
+    With C_kl the contacting node pairs between alive cells of clones k and l (``contacts``,
+    symmetric) and N_k the alive cells (``count_alive``), both restricted to the competing
+    clones (`competing_clones`):
+
+    .. math::
+
+        u = \sum_{k<l} C_{kl}, \qquad a = \sum_{k\le l} C_{kl}, \qquad
+        \text{interface} = u / \sum_k N_k, \qquad
+        \text{mixing} = \frac{u / a}{1 - \sum_k x_k^2},\ x_k = N_k / \sum_l N_l,
+
+    the definitions of ``interface_per_cell`` and ``contact_mixing`` (docs/output.md), which
+    take every clone: a contact with a passive clone (docs/model.md, Cell types) would count
+    as an interface there. Without a passive clone (or without ``contacts``) these are the
+    stored variables themselves, unless `clones` is given: then they are computed from
+    ``contacts`` over those clones (over every clone they equal the stored ones). NaN where a
+    denominator is 0.
+
+    Returns:
+        A Dataset with ``interface_per_cell`` and ``contact_mixing`` (dimensionless) over the
+        dims of the stored ones.
+    """
+    stored = ds[["interface_per_cell", "contact_mixing"]]
+    if clones is None:
+        if "clone" not in ds.coords or "contacts" not in ds:
+            return stored
+        competing = competing_clones(ds)
+        if len(competing) == ds.sizes["clone"]:
+            return stored
+    else:
+        competing = list(clones)
+    contacts = ds["contacts"].sel(clone=competing, clone_other=competing)
+    same = sum(contacts.sel(clone=c, clone_other=c, drop=True) for c in competing)
+    unlike = (contacts.sum(("clone", "clone_other")) - same) / 2
+    every = unlike + same
+    alive = ds["count_alive"].sel(clone=competing)
+    n_alive = alive.sum("clone")
+    shares = alive / n_alive.where(n_alive > 0)
+    random = 1 - (shares**2).sum("clone", skipna=False)
+    mixing = (unlike / every.where(every > 0)) / random.where(random > 0)
+    attrs = {"competing": ", ".join(competing)}
+    return xr.Dataset(
+        {
+            "interface_per_cell": (unlike / n_alive.where(n_alive > 0)).assign_attrs(
+                stored["interface_per_cell"].attrs, **attrs
+            ),
+            "contact_mixing": mixing.assign_attrs(stored["contact_mixing"].attrs, **attrs),
+        }
+    )
+
+
 def coarsening_series(competition: xr.Dataset) -> xr.Dataset | None:
     """Coarsening of the clone domains over time: the mean and standard error, over every run
     of the study (all pairs and realisations together, `ensemble`), of the interface length
     per cell (`interface_per_cell`, length) and the contact mixing (`contact_mixing`,
-    dimensionless) of docs/output.md.
+    dimensionless) of docs/output.md, over the competing clones (`competing_mixing`).
 
     Returns:
         A Dataset over time with ``interface_mean``, ``interface_err``, ``mixing_mean`` and
@@ -238,7 +295,7 @@ def coarsening_series(competition: xr.Dataset) -> xr.Dataset | None:
     """
     if "interface_per_cell" not in competition:
         return None
-    runs = competition[["interface_per_cell", "contact_mixing"]].stack(run=("point", "realisation"))
+    runs = competing_mixing(competition).stack(run=("point", "realisation"))
     interface = ensemble(runs["interface_per_cell"], "run")
     mixing = ensemble(runs["contact_mixing"], "run")
     return xr.Dataset(

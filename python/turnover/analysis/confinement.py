@@ -4,6 +4,9 @@ fitness of one clone against all others (paper Figs. 4 and 5).
 Inputs are disk runs (``observables.nc``) or disk studies (``turnover.load_study``): the
 ``annulus_*`` and ``region_*`` variables of docs/output.md. Annulus k spans
 r_k = R_c sqrt(k / n_a) to r_{k+1}; its equal-area midpoint is sqrt((r_k^2 + r_{k+1}^2) / 2).
+R_c is the colony's radius (`colony_radius`): the wall's, or ``observe.annulus_radius`` for a
+colony inside a ring of passive tissue (soft confinement, docs/howto/soft-confinement.md);
+`boundary_profiles` puts both on r / R_c.
 """
 
 from __future__ import annotations
@@ -14,9 +17,14 @@ import xarray as xr
 from turnover.analysis.competition import competing_share, final_fitness
 from turnover.analysis.ensemble import ensemble, time_average
 from turnover.analysis.homeostasis import competing_clones
+from turnover.analysis.sweeps import late_start
+from turnover.analysis.tables import point_config
+from turnover.config import Config
 
 __all__ = [
     "annulus_radius",
+    "boundary_profiles",
+    "colony_radius",
     "most_paired_factors",
     "radial_fitness_against_all",
     "radial_profiles",
@@ -166,3 +174,39 @@ def radial_table(profiles: dict[float, xr.Dataset]) -> xr.Dataset:
     """The profiles of `radial_profiles_by_factor` as one Dataset over (E, annulus)."""
     table = xr.concat(list(profiles.values()), "E", coords="minimal", compat="override")
     return table.assign_coords(E=list(profiles)).drop_vars("point", errors="ignore")
+
+
+def colony_radius(config: Config) -> float:
+    """R_c of the annuli (length): ``observe.annulus_radius`` where the config gives one (a
+    colony inside passive tissue, whose annuli end at the colony's edge), else the radius of
+    the disk's wall. Raises `ValueError` outside the disk."""
+    given = config.observe.get("annulus_radius")
+    if given is not None:
+        return float(given)
+    wall = config.domain.wall_radius
+    if wall is None:
+        raise ValueError(f"a {config.domain.kind} has no colony radius: annuli need the disk")
+    return float(wall)
+
+
+def boundary_profiles(competition: xr.Dataset, t_start: float | None = None) -> xr.Dataset:
+    r"""The radial structure of a colony at its boundary, per pair of a disk competition
+    study: `radial_profiles` (the local fitness of H over the competing clones, the active
+    density, the backbone force, the virial pressure and the nematic order, each time-averaged
+    over t >= `t_start`, default the late half of the competition, `late_start`; mean and
+    error over the realisations) with the coordinate ``relative_radius`` = r / R_c (the
+    annulus' equal-area midpoint over `colony_radius`, dimensionless), so that a rigid wall and
+    a ring of passive tissue compare annulus by annulus (issue 16).
+
+    Returns:
+        `radial_profiles` over (point, annulus) with the coordinates ``relative_radius``
+        (point, annulus) and ``colony_radius`` (point); the attribute ``t_start``.
+    """
+    _require_annuli(competition)
+    start = late_start(competition) if t_start is None else float(t_start)
+    profiles = radial_profiles(competition, start)
+    radii = [colony_radius(point_config(competition, p)) for p in range(competition.sizes["point"])]
+    r_c = xr.DataArray(radii, dims="point", coords={"point": competition["point"]})
+    relative = (profiles["radius"] / r_c).transpose("point", "annulus")
+    relative = relative.assign_attrs(units="1", long_name="r / R_c")
+    return profiles.assign_coords(relative_radius=relative, colony_radius=r_c)

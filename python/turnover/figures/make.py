@@ -2,9 +2,16 @@
 
 `make_figures` loads each study (`turnover.load_study`), computes the analyses of
 `turnover.analysis` from the saved observables and trajectories only, writes the paper's
-figures (`turnover.figures.paper`), a movie, the analysis tables as CSV, and
-``figures.json``: what was written, what was skipped and why, the studies used and the code
-version.
+figures (`turnover.figures.paper`), the figures of the cell-type studies
+(`turnover.figures.cell_types`: soft against rigid boundary, fitness and mixing against a swept
+cell parameter), a movie, the analysis tables as CSV, and ``figures.json``: what was written,
+what was skipped and why, the studies used and the code version.
+
+A study is keyed by its geometry, except a soft confinement (a disk study with a passive clone
+and ``observe.annulus_radius``: a colony inside passive tissue), keyed ``disk-soft``, so that it
+is drawn beside a rigid disk. A study that sweeps a cell parameter (`is_cell_parameter`:
+``clones.H.death_rate``, ``clones.H.self_propulsion``, ``model.rotational_diffusion``, ...)
+without a selection of it is a parameter sweep: it is drawn against that parameter only.
 """
 
 from __future__ import annotations
@@ -24,6 +31,7 @@ from turnover._atomic import atomic_write
 from turnover._provenance import __version__, git_commit, now
 from turnover.analysis.competition import coarsening_series, fitness_series
 from turnover.analysis.confinement import (
+    boundary_profiles,
     most_paired_factors,
     radial_fitness_against_all,
     radial_profiles_by_factor,
@@ -31,6 +39,13 @@ from turnover.analysis.confinement import (
     region_fitness_series,
 )
 from turnover.analysis.pid_time import pid_over_time, pid_samples
+from turnover.analysis.sweeps import (
+    is_cell_parameter,
+    mixing_table,
+    motility_axes,
+    parameter_axes,
+    sweep_fitness_table,
+)
 from turnover.analysis.tables import (
     homeostasis_table,
     pair_table,
@@ -39,7 +54,7 @@ from turnover.analysis.tables import (
     regional_columns,
 )
 from turnover.config import Config
-from turnover.figures import paper
+from turnover.figures import cell_types, paper
 from turnover.figures.movie import movie
 from turnover.io.run_dir import CONFIG_FILE, TRAJECTORY_FILE
 from turnover.io.study_dir import axis_value, load_study, require_index
@@ -82,6 +97,27 @@ class _Study:
     homeostasis: xr.Dataset | None
     competition: xr.Dataset | None
     config: Config
+    #: The swept cell parameters with more than one value (a parameter sweep), else empty.
+    sweeps: list[str] = field(default_factory=list)
+
+    @property
+    def key(self) -> str:
+        """The geometry, or ``disk-soft`` for a colony inside passive tissue (`_is_soft`)."""
+        return "disk-soft" if _is_soft(self.geometry, self.config) else self.geometry
+
+    @property
+    def name(self) -> str:
+        """The study's name (``study.name``, else its directory's), for file names."""
+        ds = self.competition if self.competition is not None else self.homeostasis
+        name = str(ds.attrs.get("study") or self.path.name) if ds is not None else self.path.name
+        return "".join(c if c.isalnum() or c in "-_." else "-" for c in name)
+
+
+def _is_soft(geometry: str, config: Config) -> bool:
+    """A soft confinement: a disk with a passive clone and annuli measured from the colony's
+    edge (``observe.annulus_radius``; docs/howto/soft-confinement.md)."""
+    passive = len(config.competing_clones()) < len(config.clones)
+    return geometry == "disk" and passive and config.observe.get("annulus_radius") is not None
 
 
 def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study:
@@ -92,7 +128,7 @@ def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study
             swept = ", ".join(axes) if axes else "no parameter"
             raise StudyError(f"{path}: select {key}: the study sweeps {swept}")
     for key, values in axes.items():
-        if len(values) > 1 and key not in select:
+        if len(values) > 1 and key not in select and not is_cell_parameter(key):
             raise StudyError(
                 f"{path}: the study sweeps {key} ({', '.join(values)}); the figures show one "
                 f"value of each swept parameter: select one, e.g. --select {key}={values[0]}"
@@ -122,12 +158,19 @@ def _load(path: Path, report: FigureReport, select: Mapping[str, str]) -> _Study
     if select:
         chosen = ", ".join(f"{k} = {v}" for k, v in select.items())
         report.notes.append(f"{path}: the state points with {chosen}")
+    sweeps = parameter_axes(first)
+    if sweeps:
+        report.notes.append(
+            f"{path}: sweeps {', '.join(sweeps)}; drawn against it (sweep-*.png) and in no "
+            "other figure (select one value, --select KEY=VALUE, for those)"
+        )
     return _Study(
         path,
         str(first.attrs["geometry"]),
         loaded["homeostasis"],
         loaded["competition"],
         point_config(first, 0),
+        sweeps,
     )
 
 
@@ -196,8 +239,10 @@ def make_figures(
 ) -> FigureReport:
     """Analyse the studies and write every figure they support into `out`.
 
-    Studies are keyed by geometry (one study per geometry; a second study of the same
-    geometry is skipped with a note). Figures that need data the studies lack are skipped,
+    Studies are keyed by geometry, a soft confinement as ``disk-soft`` (one study per key; a
+    second study of the same key is skipped with a note); a parameter sweep (a study that
+    sweeps a cell parameter, not selected) is drawn against that parameter only, and there
+    may be several. Figures that need data the studies lack are skipped,
     with the reason, in the report and in ``figures.json``.
 
     Args:
@@ -224,7 +269,7 @@ def make_figures(
     report = FigureReport(out)
     # steps: load each study, analyse each geometry, the figures, the PID of each sample set
     say = _Progress(progress, 2 * len(studies) + len(_FIGURES))
-    ordered = _load_studies(studies, report, select or {}, say)
+    ordered, sweeps = _load_studies(studies, report, select or {}, say)
     say.planned = len(studies) + len(ordered) + len(_FIGURES)
     say.planned += sum(len(_pid_regions(s)) for s in ordered if _has_pid_runs(s))
     out.mkdir(parents=True, exist_ok=True)
@@ -233,6 +278,7 @@ def make_figures(
         out,
         report,
         ordered,
+        sweeps,
         say,
         pid_times=pid_times,
         pid_permutations=pid_permutations,
@@ -240,7 +286,7 @@ def make_figures(
         movie_frames=movie_frames,
     )
     for study in ordered:
-        say(f"analysing {study.geometry}")
+        say(f"analysing {study.key}")
         _analyse(figures, study)
     for name, draw in _FIGURES.items():
         _write(figures, name, draw)
@@ -263,24 +309,40 @@ class _Progress:
 @dataclass
 class _Figures:
     """What the figure functions share: where they write, the report, the studies ordered by
-    geometry, their analyses (filled by `_analyse`) and the options of `make_figures`."""
+    key (`_Study.key`), the parameter sweeps, the analyses of the studies (filled by
+    `_analyse`) and the options of `make_figures`."""
 
     out: Path
     report: FigureReport
     studies: list[_Study]
+    sweeps: list[_Study]
     say: _Progress
     pid_times: int
     pid_permutations: int
     pid_definition: str
     movie_frames: int
-    #: Per geometry: `homeostasis_table`, `pair_table`, `fitness_series`, `coarsening_series`.
+    #: Per study key: `homeostasis_table`, `pair_table`, `fitness_series`, `coarsening_series`.
     homeostasis: dict[str, xr.Dataset] = field(default_factory=dict)
     pairs: dict[str, xr.Dataset] = field(default_factory=dict)
     series: dict[str, xr.Dataset] = field(default_factory=dict)
     coarsening: dict[str, xr.Dataset] = field(default_factory=dict)
 
-    def study(self, geometry: str) -> _Study | None:
-        return next((s for s in self.studies if s.geometry == geometry), None)
+    def study(self, key: str) -> _Study | None:
+        return next((s for s in self.studies if s.key == key), None)
+
+    def disk(self, need: str) -> _Study | None:
+        """The rigid disk study, else the soft confinement (with a note), that has `need`
+        runs ("homeostasis" or "competition")."""
+        for key in ("disk", "disk-soft"):
+            study = self.study(key)
+            if study is not None and getattr(study, need) is not None:
+                if key == "disk-soft":
+                    self.report.notes.append(
+                        f"{study.path}: no rigid disk study with {need} runs; the disk figures "
+                        "show the soft confinement (annuli and wall region at the colony's edge)"
+                    )
+                return study
+        return None
 
     def csv(self, table: Any, name: str) -> None:
         _csv(table, self.out / name, self.report)
@@ -304,38 +366,43 @@ def _load_studies(
     report: FigureReport,
     select: Mapping[str, str],
     say: _Progress,
-) -> list[_Study]:
-    """The studies, one per geometry (a second one is noted and left out), in the order of
-    `paper.GEOMETRY_LABELS`."""
-    by_geometry: dict[str, _Study] = {}
+) -> tuple[list[_Study], list[_Study]]:
+    """The studies, one per key (`_Study.key`; a second one is noted and left out), in the
+    order of `paper.GEOMETRY_LABELS`, and the parameter sweeps (any number), in the order
+    given."""
+    by_key: dict[str, _Study] = {}
+    sweeps: list[_Study] = []
     for path in map(Path, studies):
         say(f"loading {path}")
         study = _load(path, report, select)
-        if study.geometry in by_geometry:
-            report.notes.append(f"{path}: a second {study.geometry} study; only the first is used")
+        if study.sweeps:
+            sweeps.append(study)
             continue
-        by_geometry[study.geometry] = study
-    return [by_geometry[g] for g in paper.GEOMETRY_LABELS if g in by_geometry]
+        if study.key in by_key:
+            report.notes.append(f"{path}: a second {study.key} study; only the first is used")
+            continue
+        by_key[study.key] = study
+    return [by_key[g] for g in paper.GEOMETRY_LABELS if g in by_key], sweeps
 
 
 def _analyse(figures: _Figures, study: _Study) -> None:
     """The analyses of one study that the figures draw, and their tables (CSV)."""
-    geometry = study.geometry
+    key = study.key
     if study.homeostasis is not None:
         table = homeostasis_table(study.homeostasis)
-        figures.homeostasis[geometry] = table
+        figures.homeostasis[key] = table
         whole, regional = regional_columns(table)
-        figures.csv(whole, f"homeostasis-{geometry}.csv")
+        figures.csv(whole, f"homeostasis-{key}.csv")
         if regional is not None:
-            figures.csv(regional, f"homeostasis-regions-{geometry}.csv")
+            figures.csv(regional, f"homeostasis-regions-{key}.csv")
     if study.competition is not None:
-        pairs = pair_table(study.competition, figures.homeostasis.get(geometry))
-        figures.pairs[geometry] = pairs
-        figures.csv(pairs, f"pairs-{geometry}.csv")
-        figures.series[geometry] = fitness_series(study.competition).compute()
+        pairs = pair_table(study.competition, figures.homeostasis.get(key))
+        figures.pairs[key] = pairs
+        figures.csv(pairs, f"pairs-{key}.csv")
+        figures.series[key] = fitness_series(study.competition).compute()
         coarsening = coarsening_series(study.competition)
         if coarsening is not None:
-            figures.coarsening[geometry] = coarsening
+            figures.coarsening[key] = coarsening
 
 
 def _write(figures: _Figures, name: str, draw: Callable[[_Figures], Path | None]) -> None:
@@ -360,7 +427,8 @@ def _write_record(figures: _Figures) -> None:
         "created": now(),
         "turnover_version": __version__,
         "git_commit": git_commit(),
-        "studies": {s.geometry: str(s.path) for s in figures.studies},
+        "studies": {s.key: str(s.path) for s in figures.studies},
+        "sweeps": {s.name: str(s.path) for s in figures.sweeps},
         **figures.report.as_dict(),
     }
     atomic_write(figures.out / RECORD_FILE, json.dumps(record, indent=2).encode())
@@ -383,7 +451,8 @@ def _last_frame(run: Path, config: Config, where: str) -> tuple[State, Config, s
 
 def _model_functions(figures: _Figures) -> Path:
     """Fig. 1c,d with the model parameters of the first study."""
-    config = figures.studies[0].config if figures.studies else None
+    first = [*figures.studies, *figures.sweeps]
+    config = first[0].config if first else None
     return paper.model_functions_figure(figures.out / "fig1-model-functions.png", config)
 
 
@@ -395,7 +464,7 @@ def _snapshot_fitness(figures: _Figures) -> Path:
     snap = None
     if found is not None:
         study, run, config = found
-        snap = _last_frame(run, config, f"{paper.GEOMETRY_LABELS[study.geometry]}, ")
+        snap = _last_frame(run, config, f"{paper.GEOMETRY_LABELS[study.key]}, ")
     else:
         figures.report.skipped.append(
             ("fig2 panel (a) snapshot", "no run has a trajectory ([observe] snapshot_every = 0)")
@@ -423,7 +492,7 @@ def _alive_fraction(figures: _Figures) -> Path:
 
 def _confinement(figures: _Figures) -> Path:
     """Fig. 4: wall against bulk fitness and the radial fitness of the most paired clones."""
-    disk = figures.study("disk")
+    disk = figures.disk("competition")
     if disk is None or disk.competition is None:
         raise _Skip("needs a disk study with competition runs")
     competition = disk.competition
@@ -432,17 +501,17 @@ def _confinement(figures: _Figures) -> Path:
         e: radial_fitness_against_all(competition, e).compute()
         for e in most_paired_factors(competition)
     }
-    figures.csv(regions.isel(time=-1, drop=True).to_dataframe(), "regions-final-disk.csv")
+    figures.csv(regions.isel(time=-1, drop=True).to_dataframe(), f"regions-final-{disk.key}.csv")
     return paper.confinement_figure(figures.out / "fig4-confinement-fitness.png", regions, radial)
 
 
 def _disk_structure(figures: _Figures) -> Path:
     """Fig. 5: a disk snapshot and the radial profiles of each E."""
-    disk = figures.study("disk")
+    disk = figures.disk("homeostasis")
     if disk is None or disk.homeostasis is None:
         raise _Skip("needs a disk study with homeostasis runs")
     profiles = radial_profiles_by_factor(disk.homeostasis)
-    figures.csv(radial_table(profiles).to_dataframe(), "radial-disk.csv")
+    figures.csv(radial_table(profiles).to_dataframe(), f"radial-{disk.key}.csv")
     found = _snapshot_run(disk)
     snap = None
     if found is not None:
@@ -465,13 +534,13 @@ def _pid(figures: _Figures) -> Path:
     """Fig. 6: the PID over time of each sample set, with its table (CSV)."""
     results = {}
     for study in figures.studies:
-        if study.competition is None or study.geometry not in figures.homeostasis:
+        if study.competition is None or study.key not in figures.homeostasis:
             figures.report.skipped.append(
-                (f"PID {study.geometry}", "needs competition and homeostasis runs")
+                (f"PID {study.key}", "needs competition and homeostasis runs")
             )
             continue
         for region in _pid_regions(study):
-            label = paper.GEOMETRY_LABELS[study.geometry] + ("" if region is None else f" {region}")
+            label = paper.GEOMETRY_LABELS[study.key] + ("" if region is None else f" {region}")
             figures.say(f"PID {label}")
             result = _pid_of(figures, study, region, label)
             if result is None:
@@ -492,7 +561,7 @@ def _pid_of(figures: _Figures, study: _Study, region: str | None, label: str) ->
     try:
         samples = pid_samples(
             study.competition,
-            figures.homeostasis[study.geometry],
+            figures.homeostasis[study.key],
             region=region,
             definition=figures.pid_definition,
         )
@@ -528,6 +597,92 @@ def _coarsening(figures: _Figures) -> Path:
     return paper.coarsening_figure(figures.out / "coarsening.png", figures.coarsening)
 
 
+def _boundary(figures: _Figures) -> Path:
+    """The radial structure at a rigid wall and at passive tissue side by side, over r / R_c,
+    for the pairs that both studies ran."""
+    rigid, soft = figures.study("disk"), figures.study("disk-soft")
+    if rigid is None or soft is None or rigid.competition is None or soft.competition is None:
+        raise _Skip(
+            "needs a disk study and a soft-confinement study (a disk study with a passive clone "
+            "and observe.annulus_radius), both with competition runs"
+        )
+    pairs = [_pairs(s.competition) for s in (rigid, soft)]
+    common = [p for p in pairs[0] if p in pairs[1]]
+    if not common:
+        raise _Skip("the disk and the soft-confinement study ran no pair in common")
+    profiles, tables = {}, []
+    for label, study, found in zip(
+        ("rigid wall", "passive tissue"), (rigid, soft), pairs, strict=True
+    ):
+        assert study.competition is not None
+        ds = boundary_profiles(study.competition.isel(point=[found[p] for p in common]))
+        profiles[label] = ds.compute()
+        # per boundary its own R_c and r / R_c; the pairs, not the point labels, align
+        row = profiles[label].reset_coords(["relative_radius", "colony_radius"])
+        row = row.assign_coords(point=[f"H={h:g},L={low:g}" for h, low in common])
+        tables.append(row.expand_dims(boundary=[label]))
+    table = xr.concat(tables, "boundary", coords="minimal", compat="override")
+    figures.csv(table.to_dataframe(), "boundary-radial.csv")
+    return cell_types.boundary_figure(figures.out / "boundary-radial.png", profiles)
+
+
+def _pairs(competition: xr.Dataset) -> dict[tuple[float, float], int]:
+    """(E_H, E_L) -> point index of a competition study."""
+    e_h, e_l = competition["E_H"].values, competition["E_L"].values
+    return {(float(h), float(low)): p for p, (h, low) in enumerate(zip(e_h, e_l, strict=True))}
+
+
+def _sweep_rows(figures: _Figures, motility: bool) -> list[tuple[_Study, str, list[str]]]:
+    """(study, axis, the other swept axes) per swept cell parameter of the parameter sweeps
+    with competition runs (with `motility`: only f_a and D_r)."""
+    rows = []
+    for study in figures.sweeps:
+        if study.competition is None:
+            continue
+        axes = motility_axes(study.competition) if motility else study.sweeps
+        rows += [(study, a, [o for o in study.sweeps if o != a]) for a in axes]
+    return rows
+
+
+def _sweep_fitness(figures: _Figures) -> Path:
+    """Fitness over time and its late-half average against each swept cell parameter."""
+    rows = _sweep_rows(figures, motility=False)
+    if not rows:
+        raise _Skip("needs a study that sweeps a cell parameter (e.g. clones.H.death_rate)")
+    drawn = []
+    for study, axis, others in rows:
+        assert study.competition is not None
+        table = sweep_fitness_table(study.competition).compute()
+        figures.csv(table, f"sweep-fitness-{study.name}.csv")
+        series = fitness_series(study.competition).compute()
+        drawn.append((study.name, axis, others, series, table))
+    return cell_types.sweep_fitness_figure(figures.out / "sweep-fitness.png", drawn)
+
+
+def _sweep_mixing(figures: _Figures) -> Path:
+    """Contact mixing and interface length per cell against each swept motility parameter."""
+    rows = _sweep_rows(figures, motility=True)
+    if not rows:
+        raise _Skip(
+            "needs a study that sweeps a motility parameter (clones.H.self_propulsion, "
+            "model.rotational_diffusion, ...)"
+        )
+    drawn = []
+    for study, axis, others in rows:
+        assert study.competition is not None
+        if "interface_per_cell" not in study.competition:
+            figures.report.skipped.append(
+                (f"sweep-mixing {study.name}", "no contact counts (observables of turnover < 0.2)")
+            )
+            continue
+        table = mixing_table(study.competition).compute()
+        figures.csv(table, f"sweep-mixing-{study.name}.csv")
+        drawn.append((study.name, axis, others, table))
+    if not drawn:
+        raise _Skip("no parameter sweep with contact counts")
+    return cell_types.sweep_mixing_figure(figures.out / "sweep-mixing.png", drawn)
+
+
 def _movie(figures: _Figures) -> Path:
     """A movie of the first run with a trajectory."""
     found = _first_snapshot(figures.studies)
@@ -537,7 +692,7 @@ def _movie(figures: _Figures) -> Path:
     return movie(
         run / TRAJECTORY_FILE,
         config,
-        figures.out / f"movie-{study.geometry}",
+        figures.out / f"movie-{study.key}",
         max_frames=figures.movie_frames,
     )
 
@@ -556,6 +711,9 @@ _FIGURES: dict[str, Callable[[_Figures], Path | None]] = {
     "fig5-disk-structure.png": _disk_structure,
     "fig6-pid.png": _pid,
     "coarsening.png": _coarsening,
+    "boundary-radial.png": _boundary,
+    "sweep-fitness.png": _sweep_fitness,
+    "sweep-mixing.png": _sweep_mixing,
     "movie": _movie,
 }
 

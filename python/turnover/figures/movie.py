@@ -46,7 +46,7 @@ def movie(
         raise ValueError(f"{trajectory}: no frames")
     step = max(1, -(-n // max_frames))
     writer = FFMpegWriter(fps=fps) if out.suffix == ".mp4" else PillowWriter(fps=fps)
-    fig = Figure(figsize=(6.0, 6.0) if config.geometry["kind"] != "periodic-1d" else (12, 2))
+    fig = Figure(figsize=(6.0, 6.0) if config.domain.dimension == 2 else (12, 2))
     ax = fig.add_subplot()
     # the writers pick the format from the file name, so the partial file keeps the suffix
     partial = out.with_name(f".{out.stem}.partial{out.suffix}")

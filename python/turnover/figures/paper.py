@@ -42,8 +42,20 @@ __all__ = [
     "snapshot_fitness_figure",
 ]
 
-GEOMETRY_LABELS = {"periodic-1d": "1D periodic", "periodic-2d": "2D periodic", "disk": "disk"}
-GEOMETRY_COLORS = {"periodic-1d": "#009E73", "periodic-2d": "#0072B2", "disk": "#CC79A7"}
+#: Per study key: the three geometries, and ``disk-soft``, a colony inside passive tissue (a disk
+#: with a passive clone and ``observe.annulus_radius``; `turnover.figures.make`).
+GEOMETRY_LABELS = {
+    "periodic-1d": "1D periodic",
+    "periodic-2d": "2D periodic",
+    "disk": "disk",
+    "disk-soft": "disk in passive tissue",
+}
+GEOMETRY_COLORS = {
+    "periodic-1d": "#009E73",
+    "periodic-2d": "#0072B2",
+    "disk": "#CC79A7",
+    "disk-soft": "#E69F00",
+}
 #: The paper's clone set (Fig. 1d).
 PAPER_E = (-20.0, -10.0, -5.0, -2.0, 0.0, 2.0, 5.0, 10.0, 20.0)
 #: Okabe-Ito in an order that keeps neighbouring pairs apart (colour-blind safe).
@@ -354,7 +366,7 @@ def disk_structure_figure(
     if snapshot is not None:
         state, cfg, title = snapshot
         draw_cells(axes[0], state, cfg, color_by="orientation", ticks=False)
-        wall = float(cfg.geometry["radius"])
+        wall = float(cfg.domain.wall_radius or 0.0)
         half = max(0.12 * wall, 2.0)
         zoom = axes[1]
         draw_cells(zoom, state, cfg, color_by="orientation", ticks=False)
