@@ -232,8 +232,13 @@ def test_competing_mixing_over_every_clone_is_the_stored_one(studies):
     mixing = competing_mixing(ds, ["H", "L"])
     for name in ("interface_per_cell", "contact_mixing"):
         np.testing.assert_allclose(mixing[name], ds[name], rtol=1e-12)
+    # observables.nc holds them over the competing clones; a passive clone's contacts would
+    # count as interfaces
     soft = _load(studies["soft"])
-    assert not np.allclose(competing_mixing(soft)["interface_per_cell"], soft["interface_per_cell"])
+    for name in ("interface_per_cell", "contact_mixing"):
+        np.testing.assert_allclose(competing_mixing(soft, ["H", "L"])[name], soft[name], rtol=1e-12)
+    every = competing_mixing(soft, ["H", "L", "P"])["interface_per_cell"]
+    assert not np.allclose(every, soft["interface_per_cell"], equal_nan=True)
 
 
 def test_a_sweep_alone_skips_what_it_cannot_draw_and_a_selection_makes_it_a_plain_study(

@@ -27,6 +27,7 @@ from numpy.typing import ArrayLike
 
 from turnover.analysis.ensemble import ensemble
 from turnover.analysis.homeostasis import competing_clones
+from turnover.io.observables import contact_measures
 
 __all__ = [
     "coarsening_series",
@@ -233,8 +234,7 @@ def competing_mixing(ds: xr.Dataset, clones: list[str] | None = None) -> xr.Data
     `clones`).
 
     With C_kl the contacting node pairs between alive cells of clones k and l (``contacts``,
-    symmetric) and N_k the alive cells (``count_alive``), both restricted to the competing
-    clones (`competing_clones`):
+    symmetric) and N_k the alive cells (``count_alive``), both restricted to the clones:
 
     .. math::
 
@@ -242,12 +242,11 @@ def competing_mixing(ds: xr.Dataset, clones: list[str] | None = None) -> xr.Data
         \text{interface} = u / \sum_k N_k, \qquad
         \text{mixing} = \frac{u / a}{1 - \sum_k x_k^2},\ x_k = N_k / \sum_l N_l,
 
-    the definitions of ``interface_per_cell`` and ``contact_mixing`` (docs/output.md), which
-    take every clone: a contact with a passive clone (docs/model.md, Cell types) would count
-    as an interface there. Without a passive clone (or without ``contacts``) these are the
-    stored variables themselves, unless `clones` is given: then they are computed from
-    ``contacts`` over those clones (over every clone they equal the stored ones). NaN where a
-    denominator is 0.
+    the definitions of ``interface_per_cell`` and ``contact_mixing`` (docs/output.md;
+    `turnover.io.observables.contact_measures`). observables.nc holds them over the competing
+    clones (a contact with a passive clone, docs/model.md, Cell types, is no interface), so
+    without `clones` these are the stored variables; with `clones` they are computed from
+    ``contacts`` over those clones. NaN where a denominator is 0.
 
     Returns:
         A Dataset with ``interface_per_cell`` and ``contact_mixing`` (dimensionless) over the
@@ -255,29 +254,26 @@ def competing_mixing(ds: xr.Dataset, clones: list[str] | None = None) -> xr.Data
     """
     stored = ds[["interface_per_cell", "contact_mixing"]]
     if clones is None:
-        if "clone" not in ds.coords or "contacts" not in ds:
-            return stored
-        competing = competing_clones(ds)
-        if len(competing) == ds.sizes["clone"]:
-            return stored
-    else:
-        competing = list(clones)
-    contacts = ds["contacts"].sel(clone=competing, clone_other=competing)
-    same = sum(contacts.sel(clone=c, clone_other=c, drop=True) for c in competing)
-    unlike = (contacts.sum(("clone", "clone_other")) - same) / 2
-    every = unlike + same
-    alive = ds["count_alive"].sel(clone=competing)
-    n_alive = alive.sum("clone")
-    shares = alive / n_alive.where(n_alive > 0)
-    random = 1 - (shares**2).sum("clone", skipna=False)
-    mixing = (unlike / every.where(every > 0)) / random.where(random > 0)
-    attrs = {"competing": ", ".join(competing)}
+        return stored  # observables.nc holds them over the competing clones
+    names = [str(c) for c in ds["clone"].values]
+    mask = np.array([name in clones for name in names])
+    contacts = ds["contacts"].transpose(..., "clone", "clone_other")
+    alive = ds["count_alive"].transpose(..., "clone")
+    interface, mixing = contact_measures(contacts.values, alive.values, mask)
+    dims = contacts.dims[:-2]
+    attrs = {"competing": ", ".join(n for n in names if n in clones)}
     return xr.Dataset(
         {
-            "interface_per_cell": (unlike / n_alive.where(n_alive > 0)).assign_attrs(
-                stored["interface_per_cell"].attrs, **attrs
-            ),
-            "contact_mixing": mixing.assign_attrs(stored["contact_mixing"].attrs, **attrs),
+            "interface_per_cell": xr.DataArray(
+                interface,
+                dims=dims,
+                coords={d: contacts.coords[d] for d in dims if d in contacts.coords},
+            ).assign_attrs(stored["interface_per_cell"].attrs, **attrs),
+            "contact_mixing": xr.DataArray(
+                mixing,
+                dims=dims,
+                coords={d: contacts.coords[d] for d in dims if d in contacts.coords},
+            ).assign_attrs(stored["contact_mixing"].attrs, **attrs),
         }
     )
 

@@ -38,6 +38,23 @@ FORCE = "force unit"
 ENGINE = "h5netcdf"
 
 
+def contact_measures(
+    contacts: np.ndarray, alive: np.ndarray, clones: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """The interface per cell and the contact mixing (docs/output.md) of the clones where the
+    boolean mask `clones` is true, from ``contacts`` (..., clone, clone_other; symmetric) and
+    ``count_alive`` (..., clone): with C_kl and N_k restricted to those clones,
+    u = sum_{k<l} C_kl, a = sum_{k<=l} C_kl, interface = u / sum N, mixing = (u / a) /
+    (1 - sum x_k^2), x_k = N_k / sum N. NaN where a denominator is 0."""
+    c = np.asarray(contacts)[..., clones, :][..., clones]
+    n = np.asarray(alive)[..., clones]
+    every = np.triu(c).sum(axis=(-2, -1))
+    unlike = every - np.trace(c, axis1=-2, axis2=-1)
+    shares = _ratio(n, n.sum(axis=-1, keepdims=True))
+    interface = _ratio(unlike, n.sum(axis=-1))
+    return interface, _ratio(_ratio(unlike, every), 1.0 - (shares**2).sum(axis=-1))
+
+
 def competing_share(counts: np.ndarray, config: Config) -> np.ndarray:
     """Each clone's share of `counts` (clone on the last axis) over the competing clones; NaN
     for a passive clone (docs/model.md, Cell types). Without passive clones: N_k / sum N."""
@@ -84,9 +101,8 @@ def observations_to_dataset(
     virial = virial_contact + virial_backbone
     # (time, clone, clone_other), symmetric
     contacts = _stack([o.contacts for o in obs], np.int64)
-    all_contacts = np.triu(contacts).sum(axis=(1, 2))
-    unlike = all_contacts - np.trace(contacts, axis1=1, axis2=2)
-    shares = _ratio(alive, alive.sum(axis=1, keepdims=True))
+    competing = np.array([not p["passive"] for p in config.clone_parameters()])
+    interface, mixing = contact_measures(contacts, alive, competing)
     speed = _stack([o.speed for o in obs], np.float64)
     polarity = _stack([o.polarity for o in obs], np.float64)  # (time, clone, xy)
 
@@ -158,17 +174,17 @@ def observations_to_dataset(
         ),
         "interface_per_cell": (
             ("time",),
-            _ratio(unlike, alive.sum(axis=1)),
+            interface,
             "1",
-            "contacting node pairs between alive cells of different clones per alive cell "
-            "(coarsening: falls as same-clone patches grow)",
+            "contacting node pairs between alive cells of different competing clones per "
+            "alive competing cell (coarsening: falls as same-clone patches grow)",
         ),
         "contact_mixing": (
             ("time",),
-            _ratio(_ratio(unlike, all_contacts), 1.0 - (shares**2).sum(axis=1)),
+            mixing,
             "1",
             "share of unlike-clone contacts over its value for randomly mixed clones, "
-            "1 - sum_k x_k^2 (1 = mixed, 0 = fully segregated)",
+            "1 - sum_k x_k^2, among the competing clones (1 = mixed, 0 = fully segregated)",
         ),
         "stress_contact": (
             tij,
