@@ -19,6 +19,7 @@ from click.testing import CliRunner
 
 import turnover
 from conftest import BLOWING_UP, TINY_STUDY, TINY_TOML, assert_datasets_equal, tiny_study
+from turnover import cli
 from turnover.cli import main
 from turnover.io.observables import read_observables
 
@@ -177,17 +178,24 @@ def test_figures_refuse_a_full_folder_and_overwrite_removes_the_earlier_figures(
     assert (folder / "notes.txt").read_text() == "mine"  # not a file of turnover figures
 
 
-def test_figures_shows_a_bar_with_a_total(tiny_demo, tmp_path):
-    """Issue 17, item 2: the figures' bar counts steps out of a total and reaches it."""
+def test_figures_shows_a_bar_with_a_total(tiny_demo, tmp_path, monkeypatch):
+    """Issue 17, item 2: on a terminal the figures' bar counts steps out of a total and
+    reaches it; elsewhere (a log file) there is no carriage return, only plain lines."""
     out, _, _ = tiny_demo
     studies = [str(out / "periodic-2d"), str(out / "disk")]
-    args = ["figures", *studies, "--out", str(tmp_path / "f"), "--pid-permutations", "5"]
-    result = CliRunner().invoke(main, args)
+    args = ["figures", *studies, "--pid-permutations", "5", "--out"]
+    monkeypatch.setattr(cli, "is_terminal", lambda file: True)
+    result = CliRunner().invoke(main, [*args, str(tmp_path / "f")])
     assert result.exit_code == 0, result.output
     # 2 loads, 2 analyses, 12 figure steps, the PID of 2D and of the disk (whole, wall, bulk)
     assert "figures: 100%" in result.output
     assert "20/20 steps" in result.output
     assert not re.search(r"(?<![/\d])\d+ steps? \[", result.output)  # a count without a total
+    monkeypatch.setattr(cli, "is_terminal", lambda file: False)
+    result = CliRunner().invoke(main, [*args, str(tmp_path / "g")])
+    assert result.exit_code == 0, result.output
+    assert "\r" not in result.output
+    assert "figures: 20 steps done in" in result.output
 
 
 def test_figures_of_a_directory_that_is_no_study(tmp_path):

@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import shutil
 import signal
+import sys
 import time
 from importlib import resources
 from pathlib import Path
@@ -31,6 +32,7 @@ from tqdm import tqdm
 
 from turnover import __version__
 from turnover._core import CheckpointError, ConfigError, SimulationError
+from turnover._progress import LINE_INTERVAL, duration, is_terminal
 from turnover.study import SCALES
 
 # --- options that several commands share, declared once ---------------------------------
@@ -266,7 +268,6 @@ def _has_display() -> bool:
     """Whether a window can open: always on macOS and Windows; on other systems an X11 or
     Wayland display must be set."""
     import os
-    import sys
 
     if sys.platform in ("darwin", "win32"):
         return True
@@ -632,23 +633,35 @@ def figures(
                 f"{item!r}: allowed KEY=VALUE, e.g. dt=0.002", param_hint="--select"
             )
         chosen[key.strip()] = value.strip()
+    terminal = is_terminal(sys.stderr)
+    started = time.monotonic()
+    last_line = started
     with (
         _one_line_errors(out, hint="check the study directories"),
         tqdm(
             desc="figures",
             unit=" step",
             dynamic_ncols=True,
+            disable=not terminal,
             bar_format="{l_bar}{bar}| {n_fmt}/{total_fmt} steps [{elapsed}<{remaining}{postfix}]",
         ) as bar,
     ):
         begun = 0
 
         def step(text: str, planned: int) -> None:
-            # called as a step begins: the bar counts the steps before it
-            nonlocal begun
+            # called as a step begins: the bar counts the steps before it; where stderr is no
+            # terminal (a log file), a plain line a minute instead of carriage returns
+            nonlocal begun, last_line
             bar.total = planned
             bar.set_postfix_str(text, refresh=False)
             bar.update(begun - bar.n)
+            now = time.monotonic()
+            if not terminal and now - last_line >= LINE_INTERVAL:
+                elapsed = duration(now - started)
+                click.echo(
+                    f"figures: step {begun + 1} of {planned}, {text}, {elapsed} elapsed", err=True
+                )
+                last_line = now
             begun += 1
 
         report = make_figures(
@@ -663,6 +676,9 @@ def figures(
         )
         bar.set_postfix_str("done", refresh=False)
         bar.update(bar.total - bar.n)
+    if not terminal:
+        elapsed = duration(time.monotonic() - started)
+        click.echo(f"figures: {begun} steps done in {elapsed}", err=True)
     _print_report(report)
 
 
