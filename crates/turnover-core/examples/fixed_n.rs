@@ -262,7 +262,7 @@ fn phases(size: [f64; 2], cells: &[Cell]) {
         let mobility = [Mobility::new(m)];
         let inp = StepInput {
             mobility: &mobility,
-            self_propulsion: &[0.0],
+            params: &cfg.clone_params(),
             clone: &c.clone,
             alive: &c.alive,
             polarity: &c.polarity,

@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 use rayon::prelude::*;
 
 use crate::domain::{Domain, Vec2};
-use crate::params::ModelParams;
+use crate::params::{CellParams, ModelParams};
 
 const CHUNK: usize = 512;
 
@@ -97,8 +97,8 @@ pub fn propulsion(self_propulsion: f64, polarity: f64, alive: bool) -> Vec2 {
 pub struct StepInput<'a> {
     /// Per clone.
     pub mobility: &'a [Mobility],
-    /// f_a per clone.
-    pub self_propulsion: &'a [f64],
+    /// The cell parameters per clone (f_a).
+    pub params: &'a [CellParams],
     pub clone: &'a [u32],
     pub alive: &'a [bool],
     /// theta_i per cell.
@@ -141,7 +141,7 @@ pub fn euler_step(
                     inp.node_force[2 * i],
                     inp.node_force[2 * i + 1],
                     inp.backbone[i],
-                    propulsion(inp.self_propulsion[clone], inp.polarity[i], inp.alive[i]),
+                    propulsion(inp.params[clone].self_propulsion, inp.polarity[i], inp.alive[i]),
                     one_d,
                 );
                 let dc = [inp.dt * v[0], inp.dt * v[1]];
@@ -171,12 +171,12 @@ pub fn euler_step(
 
 /// Rotational diffusion of the polarity of alive cells, d theta = sqrt(2 D_r dt) xi with xi
 /// standard normal keyed by (seed, step, cell id), wrapped into [-pi, pi) (docs/model.md,
-/// Motility). `rotational_diffusion` is D_r per clone.
-pub fn diffuse_polarity(rotational_diffusion: &[f64], dt: f64, seed: u64, step: u64, cells: &mut crate::state::Cells) {
-    if rotational_diffusion.iter().all(|&d| d == 0.0) {
+/// Motility), with D_r of each clone's `params`.
+pub fn diffuse_polarity(params: &[CellParams], dt: f64, seed: u64, step: u64, cells: &mut crate::state::Cells) {
+    if params.iter().all(|p| p.rotational_diffusion == 0.0) {
         return;
     }
-    let amplitude: Vec<f64> = rotational_diffusion.iter().map(|&d| (2.0 * d * dt).sqrt()).collect();
+    let amplitude: Vec<f64> = params.iter().map(|p| (2.0 * p.rotational_diffusion * dt).sqrt()).collect();
     let (clone, alive, id) = (&cells.clone, &cells.alive, &cells.id);
     cells.polarity.par_chunks_mut(CHUNK).enumerate().for_each(|(chunk, theta)| {
         for (k, t) in theta.iter_mut().enumerate() {

@@ -9,7 +9,7 @@ use crate::domain::{Domain, Vec2};
 use crate::forces::{self, ContactContext};
 use crate::integrate::{self, Mobility};
 use crate::neighbors::NeighborList;
-use crate::params::Config;
+use crate::params::{CellParams, Config};
 use crate::shape::{cell_area, cell_area_within};
 use crate::state::{sin_cos, Cells};
 
@@ -80,8 +80,8 @@ pub struct ObserveInput<'a> {
     pub node_force: &'a [Vec2],
     /// Per clone.
     pub mobility: &'a [Mobility],
-    /// f_a per clone.
-    pub self_propulsion: &'a [f64],
+    /// The cell parameters per clone (f_a).
+    pub params: &'a [CellParams],
 }
 
 pub fn collect(inp: &ObserveInput) -> Observation {
@@ -111,7 +111,7 @@ pub fn collect(inp: &ObserveInput) -> Observation {
             o.alive[k] += 1;
             o.interacting[k] += 1;
             o.backbone_force_alive[k] += inp.backbone[i];
-            let propulsion = integrate::propulsion(inp.self_propulsion[k], c.polarity[i], true);
+            let propulsion = integrate::propulsion(inp.params[k].self_propulsion, c.polarity[i], true);
             let (f_p, f_n) = (inp.node_force[2 * i], inp.node_force[2 * i + 1]);
             let (v, _, _) = integrate::velocities(
                 &inp.mobility[k],

@@ -37,8 +37,6 @@ pub struct Simulation {
     clone_params: Vec<CellParams>,
     competing: Vec<u32>,
     mobility: Vec<Mobility>,
-    self_propulsion: Vec<f64>,
-    rotational_diffusion: Vec<f64>,
     degradation: Degradations,
     seed: u64,
     /// Time at step 0; t = origin + step dt.
@@ -127,8 +125,6 @@ impl Simulation {
         Ok(Simulation {
             domain: Domain::from_geometry(&config.geometry),
             mobility: clone_params.iter().map(|p| Mobility::with_scale(&config.model, p.mobility_scale)).collect(),
-            self_propulsion: clone_params.iter().map(|p| p.self_propulsion).collect(),
-            rotational_diffusion: clone_params.iter().map(|p| p.rotational_diffusion).collect(),
             degradation: Degradations::of(&config, &clone_params),
             clone_params,
             competing,
@@ -251,7 +247,7 @@ impl Simulation {
             backbone: &w.backbone,
             node_force: &w.node_force,
             mobility: &self.mobility,
-            self_propulsion: &self.self_propulsion,
+            params: &self.clone_params,
         })
     }
 
@@ -335,7 +331,7 @@ impl Simulation {
         let w = &mut self.work;
         let inp = StepInput {
             mobility: &self.mobility,
-            self_propulsion: &self.self_propulsion,
+            params: &self.clone_params,
             clone: &self.cells.clone,
             alive: &self.cells.alive,
             polarity: &self.cells.polarity,
@@ -352,7 +348,7 @@ impl Simulation {
             &mut self.cells.separation,
             &mut w.displacement,
         );
-        integrate::diffuse_polarity(&self.rotational_diffusion, self.config.dt, self.seed, self.step, &mut self.cells);
+        integrate::diffuse_polarity(&self.clone_params, self.config.dt, self.seed, self.step, &mut self.cells);
         self.check_displacements()?;
         // the largest per-cell bound of this step's node displacements (NaN propagates)
         let moved = self.work.displacement.iter().fold(0.0, |m: f64, &x| if x > m || x.is_nan() { x } else { m });
