@@ -26,7 +26,6 @@ import xarray as xr
 from numpy.typing import ArrayLike
 
 from turnover.analysis.ensemble import ensemble
-from turnover.analysis.homeostasis import competing_clones
 from turnover.io.observables import contact_measures
 
 __all__ = [
@@ -42,28 +41,17 @@ __all__ = [
 
 def competing_share(ds: xr.Dataset, prefix: str = "") -> xr.DataArray:
     r"""Each clone's share of the cells of the competing clones, N_clone / N^t with N^t summed
-    over the competing clones only (`competing_clones`; a passive clone, docs/model.md, Cell
-    types, is left out of N^t, and its own share is NaN).
+    over the competing clones only (a passive clone, docs/model.md, Cell types, is left out of
+    N^t, and its own share is NaN): the stored ``<prefix>fitness``, which observables.nc holds
+    so (`turnover.io.observables.competing_share`, docs/output.md).
 
-    `prefix` picks the variable: ``""`` the whole domain (``count_total``, the stored
-    ``fitness``), ``"annulus_"`` or ``"region_"`` the disk's local fitness (``annulus_total``,
-    ``region_total``). Without a passive clone this is the stored ``<prefix>fitness``
-    itself (docs/output.md); with one it is computed from the totals, NaN where N^t = 0.
+    `prefix` picks the variable: ``""`` the whole domain (``fitness``), ``"annulus_"`` or
+    ``"region_"`` the disk's local fitness (``annulus_fitness``, ``region_fitness``).
 
     Returns:
         A DataArray (dimensionless) with the dims of ``<prefix>fitness``.
     """
-    stored = ds[f"{prefix}fitness"]
-    if "clone" not in ds.coords:
-        return stored
-    competing = competing_clones(ds)
-    if len(competing) == ds.sizes["clone"]:
-        return stored
-    total = ds[f"{prefix}total" if prefix else "count_total"]
-    n_t = total.sel(clone=competing).sum("clone")
-    share = total / n_t.where(n_t > 0)
-    share = share.where(share["clone"].isin(competing))
-    return share.rename(stored.name).assign_attrs(stored.attrs, competing=", ".join(competing))
+    return ds[f"{prefix}fitness"]
 
 
 def _fitness(ds: xr.Dataset | xr.DataArray, clone: str) -> xr.DataArray:
