@@ -149,6 +149,26 @@ def test_seeds_do_not_depend_on_the_rest_of_the_study():
     assert other.realisation("H=20,L=0", 1).seed != large.realisation("H=20,L=0", 1).seed
 
 
+def test_the_run_order_is_by_point_or_by_share_of_the_ensemble():
+    """`schedule` is the order a sweep starts the runs in; "balanced" fills every point at the
+    same pace."""
+    keys = with_study_keys("homeostasis = true").replace("realisations = 2", "realisations = 4")
+    by_point = study(keys)
+    assert [r.id for r in by_point.schedule()] == [r.id for r in by_point.realisations()]
+    assert [r.id for r in by_point.schedule()][3:5] == ["H=20,L=0/r0003", "H=20,L=-20/r0000"]
+    balanced = study(keys.replace("homeostasis = true", 'homeostasis = true\norder = "balanced"'))
+    pairs = ["H=20,L=0", "H=20,L=-20", "H=0,L=-20"]
+    expected = [(p, "r0000") for p in pairs] + [(p, "r0001") for p in pairs]
+    # the homeostasis points (one run each) when the pairs' ensembles are half done
+    expected += [("E=20", "r0000"), ("E=0", "r0000"), ("E=-20", "r0000")]
+    expected += [(p, "r0002") for p in pairs] + [(p, "r0003") for p in pairs]
+    assert [(r.point.label, r.name) for r in balanced.schedule()] == expected
+    # the same runs with the same seeds: the order is not part of a run's identity
+    assert sorted((r.id, r.seed) for r in balanced.schedule()) == sorted(
+        (r.id, r.seed) for r in by_point.schedule()
+    )
+
+
 BAD = [
     ("seed = 7\n", "", "study.seed: required"),
     ("seed = 7\n", "seed = -1\n", "study.seed = -1: allowed an integer in [0, 2^63)"),
@@ -174,6 +194,11 @@ BAD = [
     ("realisations = 2\n", 'realisations = 2\nscale = "huge"\n', "study.scale = 'huge'"),
     ("realisations = 2\n", 'realisations = 2\nscale = "quick"\n', "no [scale.quick] table"),
     ("realisations = 2\n", "realisations = 2\nneutral = 1\n", "study.neutral = 1: allowed true"),
+    (
+        "realisations = 2\n",
+        'realisations = 2\norder = "random"\n',
+        "study.order = 'random': allowed 'points' or 'balanced'",
+    ),
     (
         "[run]\n",
         "[[clones]]\nname = 'X'\ndegradation_factor = 1.0\n[run]\n",

@@ -253,6 +253,29 @@ def test_resume_refuses_another_study(local_cluster, tmp_path, old, new, message
         sweep(other, local_cluster, resume=True, scheduler="synchronous", scale=scale)
 
 
+def test_a_balanced_study_starts_its_runs_round_by_round(tmp_path, tiny_toml, monkeypatch):
+    started = []
+
+    def record(*, run_id: str, **_: object) -> dict:
+        started.append(run_id)
+        raise RuntimeError("not run")
+
+    monkeypatch.setattr(sys.modules["turnover.sweep"], "run_task", record)
+    balanced = tmp_path / "balanced.toml"
+    balanced.write_text(
+        TINY_STUDY.replace("homeostasis = true\n", 'homeostasis = true\norder = "balanced"\n')
+    )
+    sweep(balanced, tmp_path / "study", scheduler="synchronous", progress=False)
+    assert started == [
+        "H=20,L=0/r0000",
+        "H=0,L=0/r0000",
+        "E=20/r0000",
+        "E=0/r0000",
+        "H=20,L=0/r0001",
+        "H=0,L=0/r0001",
+    ]
+
+
 def test_resume_may_add_realisations(sequential, tmp_path, tiny_toml):
     out = tmp_path / "study"
     shutil.copytree(sequential, out)

@@ -50,6 +50,8 @@ else:  # pragma: no cover - Python 3.10
 SEED_DOMAIN = "turnover-study-seed-v1"
 SCALES = ("quick", "paper")
 PAIRS_CHOICES = ("all", "none")
+#: The orders in which a sweep starts a study's runs (`Study.schedule`).
+ORDER_CHOICES = ("points", "balanced")
 #: Names of the clones of a pair (H has the higher E) and of the one clone of a homeostasis run.
 PAIR_CLONES = ("H", "L")
 HOMEOSTASIS_CLONE = "A"
@@ -65,6 +67,7 @@ STUDY_KEYS: dict[str, Any] = {
     "realisations": None,
     "homeostasis": False,
     "homeostasis_realisations": 1,
+    "order": "points",
 }
 #: Top-level tables of a study file that are not part of the base config.
 STUDY_TABLES = ("study", "sweep", "scale")
@@ -146,6 +149,7 @@ class Study:
         text: str,
         source: str,
         points: tuple[StatePoint, ...],
+        order: str = STUDY_KEYS["order"],
     ) -> None:
         self.name = name
         self.seed = seed
@@ -154,6 +158,8 @@ class Study:
         self.text = text
         self.source = source
         self.points = points
+        #: ``study.order``: the order in which a sweep starts the runs (`schedule`).
+        self.order = order
         #: The ``--set`` values applied on top of the file (key: value), for provenance.
         self.overrides: dict[str, Any] = {}
 
@@ -206,6 +212,19 @@ class Study:
                 continue
             for index in range(point.realisations):
                 yield Realisation(point, index, realisation_seed(self.seed, point.label, index))
+
+    def schedule(self) -> list[Realisation]:
+        """Every run, in the order a sweep starts them. ``study.order = "points"``: state point
+        by state point. ``"balanced"``: by the share of its point's ensemble that a run
+        completes, so that all points fill at the same pace (r0000 of every pair, then r0001,
+        ...; a point of fewer realisations, e.g. one homeostasis run, when the others are half
+        done) and a study stopped part-way holds comparable ensembles, the neutral control's
+        included. The order decides which runs exist first, never what a run computes."""
+        runs = list(self.realisations())
+        if self.order == "balanced":
+            # stable: at equal shares the points keep the study's order
+            runs.sort(key=lambda r: (r.index + 0.5) / r.point.realisations)
+        return runs
 
     def point(self, label: str) -> StatePoint:
         for point in self.points:
@@ -298,6 +317,9 @@ def _build(
     name = study.get("name", default_name)
     if not isinstance(name, str) or not name:
         raise fail(f"study.name = {name!r}: allowed a non-empty string")
+    order = study.get("order", STUDY_KEYS["order"])
+    if order not in ORDER_CHOICES:
+        raise fail(f"study.order = {order!r}: allowed {' or '.join(map(repr, ORDER_CHOICES))}")
     for key in ("infinite", "neutral", "homeostasis"):
         if not isinstance(study.get(key, STUDY_KEYS[key]), bool):
             raise fail(f"study.{key} = {study[key]!r}: allowed true or false")
@@ -365,7 +387,13 @@ def _build(
             "the config resolves to the same value"
         )
     result = Study(
-        name=name, seed=int(seed), scale=chosen, text=text, source=source, points=tuple(points)
+        name=name,
+        seed=int(seed),
+        scale=chosen,
+        text=text,
+        source=source,
+        points=tuple(points),
+        order=order,
     )
     result.overrides = dict(overrides or {})
     return result

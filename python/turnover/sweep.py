@@ -160,7 +160,7 @@ def sweep(
     with driver_lock(out):
         index = open_index(study, out, resume)
         (out / STOP_FILE).unlink(missing_ok=True)
-        runs = list(study.realisations())
+        runs = study.schedule()
         todo = _scan(study, out, runs, index)
         write_index(out, index)
         book = _Book(out, index, total=len(runs), skipped=len(runs) - len(todo))
