@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-/// What is built into the package: a change elsewhere (docs, data) does not make it dirty.
+/// What is built into the package: a change elsewhere (docs, data) does not make it dirty
+/// (the same list as `turnover._provenance.CODE`).
 const CODE: [&str; 5] = ["crates", "python", "Cargo.toml", "Cargo.lock", "pyproject.toml"];
 
 fn git(root: &Path, args: &[&str]) -> Option<String> {

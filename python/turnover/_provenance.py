@@ -16,10 +16,15 @@ from turnover._core import __version__
 build_commit: str = getattr(_core, "build_commit", "unknown")
 
 
+#: The paths whose changes change what runs; the same list as crates/turnover-py/build.rs.
+CODE = ("crates", "python", "Cargo.toml", "Cargo.lock", "pyproject.toml")
+
+
 @functools.cache
 def git_commit() -> str:
     """The commit of the source tree this package runs from: ``<40 hex digits>``, with
-    ``-dirty`` appended when tracked files differ from it.
+    ``-dirty`` appended when tracked code differs from it (`CODE`: not the docs or data, so
+    a sweep writing into a study directory of the checkout leaves the commit as it was).
 
     An editable install asks git about its checkout now (``"unknown"`` if git fails); an
     installed wheel reports the commit its extension was built from
@@ -39,7 +44,7 @@ def git_commit() -> str:
             check=True,
         ).stdout.strip()
         dirty = subprocess.run(
-            [*git, "status", "--porcelain", "--untracked-files=no"],
+            [*git, "status", "--porcelain", "--untracked-files=no", "--", *CODE],
             capture_output=True,
             text=True,
             timeout=10,

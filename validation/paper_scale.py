@@ -1,0 +1,274 @@
+"""The paper-scale validation (issue 18) from its study directories, validation/data/paper-*:
+progress and compute, N_H / N^t over time per pair with z against the neutral drift, the disk's
+wall and bulk fitness, and the figures.
+
+    python validation/paper_scale.py > validation/results-paper-scale.md
+
+Figures go to validation/figures-paper-scale/. Only finished runs count; a study that has not
+started is listed as such. z compares a pair's mean with the drift of the neutral pairs of the
+same domain (docs/validation.md, At the paper's scale):
+
+    z(t) = (mean_r f_r(t) - 1/2) / (s_0(t) / sqrt(n)),  s_0(t)^2 = mean over neutral runs of
+    (f(t) - 1/2)^2,
+
+f = N_H / N^t, n the pair's finished realisations. By the symmetry of a neutral pair (two clones
+that differ in their label only, labels drawn at random) its expected fitness is exactly 1/2, so
+s_0 is taken about 1/2 with one degree of freedom per neutral run.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+import xarray as xr
+
+from turnover import load_study
+from turnover.analysis import region_fitness_series
+from turnover.analysis.competition import competing_share
+from turnover.io.study_dir import read_attempts, read_index
+
+ROOT = Path(__file__).resolve().parent
+DATA = ROOT / "data"
+FIGURES = ROOT / "figures-paper-scale"
+#: The studies, in the issue's order of priority.
+STUDIES = (
+    "paper-periodic-2d",
+    "paper-periodic-2d-steepness",
+    "paper-box-size",
+    "paper-disk",
+    "paper-periodic-1d",
+    "paper-periodic-2d-dt1e-3",
+)
+TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
+
+
+def compute_used(out: Path) -> tuple[float, int]:
+    """Core-hours of the attempts that ended (one thread each) and the attempts killed without
+    an end record (their time is unknown)."""
+    seconds, killed = 0.0, 0
+    for path in sorted((out / "attempts").glob("*/*.jsonl")):
+        records = read_attempts(path)
+        starts = sum(1 for r in records if r["event"] == "start")
+        ends = [r for r in records if r["event"] == "end"]
+        seconds += sum(float(r.get("wall_s", 0.0)) for r in ends)
+        killed += starts - len(ends)
+    return seconds / 3600.0, killed
+
+
+def domain_key(ds: xr.Dataset, point: int) -> str:
+    """The state point's sweep-axis values (the domain of a box-size study), as text."""
+    axes = [name for name in ds.coords if "." in name and "point" in ds[name].dims]
+    return ", ".join(f"{a} = {ds[a].values[point]}" for a in axes) or "-"
+
+
+def fmt(mean: float, err: float) -> str:
+    if not np.isfinite(mean):
+        return "-"
+    return f"{mean:.3f} ± {err:.3f}" if np.isfinite(err) else f"{mean:.3f}"
+
+
+def progress(name: str, out: Path) -> None:
+    index = read_index(out)
+    hours, killed = compute_used(out)
+    states: dict[str, dict[str, int]] = {}
+    for entry in index["runs"].values():
+        per = states.setdefault(entry["point"], {})
+        per[entry["state"]] = per.get(entry["state"], 0) + 1
+    print(f"### {name}\n")
+    print(
+        f"Compute used: {hours:.1f} core-hours"
+        + (f" (+{killed} killed attempts)" if killed else "")
+    )
+    print()
+    print("| state point | finished | other |")
+    print("| --- | --- | --- |")
+    for point in index["points"]:
+        per = states.get(point["label"], {})
+        other = ", ".join(f"{n} {s}" for s, n in sorted(per.items()) if s != "finished") or "-"
+        print(
+            f"| {point['label']} | {per.get('finished', 0)} of {point['realisations']} | {other} |"
+        )
+    print()
+
+
+def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
+    """The time-course table of every pair, and per domain the neutral spread; returns the
+    series per point label (mean, err, n, and s0 of its domain) for the figures."""
+    f = competing_share(ds).sel(clone="H", drop=True)
+    f = f.where(ds["finished"]).load()
+    neutral = ds["E_H"].values == ds["E_L"].values
+    domains = [domain_key(ds, p) for p in range(ds.sizes["point"])]
+    spread = {}
+    for d in set(domains):
+        rows = [p for p in range(ds.sizes["point"]) if domains[p] == d and neutral[p]]
+        dev = (f.isel(point=rows) - 0.5) ** 2 if rows else None
+        if dev is None:
+            spread[d] = (xr.full_like(f.isel(point=0, realisation=0), np.nan), 0)
+            continue
+        count = dev.notnull().sum(("point", "realisation"))
+        s0 = np.sqrt(dev.sum(("point", "realisation")) / count.where(count > 0))
+        spread[d] = (s0, int(count.max()))
+    print(
+        f"### {name}: N_H / N^t\n\nMean ± s.e. over the finished realisations; z at t = 5000 "
+        "against the neutral drift of the same domain.\n"
+    )
+    print("| pair | domain | n | " + " | ".join(f"t = {t:g}" for t in TIMES) + " | z at 5000 |")
+    print("| --- | --- | --- | " + " | ".join("---" for _ in TIMES) + " | --- |")
+    series = {}
+    for p in range(ds.sizes["point"]):
+        fp = f.isel(point=p)
+        n = fp.notnull().sum("realisation")
+        mean = fp.mean("realisation")
+        err = fp.std("realisation", ddof=1) / np.sqrt(n.where(n >= 2))
+        s0, n0 = spread[domains[p]]
+        z = (mean - 0.5) / (s0 / np.sqrt(n.where(n > 0)))
+        label = str(ds["point"].values[p])
+        series[label] = xr.Dataset({"mean": mean, "err": err, "n": n, "s0": s0, "z": z})
+        at = series[label].sel(time=list(TIMES), method="nearest")
+        cells = [fmt(float(m), float(e)) for m, e in zip(at["mean"], at["err"], strict=True)]
+        n_final = int(n.sel(time=TIMES[-1], method="nearest"))
+        z_final = float(z.sel(time=TIMES[-1], method="nearest"))
+        z_text = (
+            "neutral"
+            if neutral[p]
+            else (f"{z_final:+.1f} (s0 from {n0} runs)" if np.isfinite(z_final) else "-")
+        )
+        print(
+            f"| {label.split(',geometry')[0]} | {domains[p]} | {n_final} | "
+            + " | ".join(cells)
+            + f" | {z_text} |"
+        )
+    print()
+    for d, (s0, n0) in sorted(spread.items()):
+        if n0:
+            at = ", ".join(f"{float(s0.sel(time=t, method='nearest')):.3f}" for t in TIMES)
+            print(
+                f"Neutral spread s0 ({d}; {n0} runs) at t = "
+                f"{', '.join(f'{t:g}' for t in TIMES)}: {at}\n"
+            )
+    return series
+
+
+def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
+    domains = sorted({domain_key(ds, p) for p in range(ds.sizes["point"])})
+    fig, axes = plt.subplots(
+        1, len(domains), figsize=(4.2 * len(domains), 3.4), sharey=True, squeeze=False
+    )
+    for ax, d in zip(axes[0], domains, strict=True):
+        for p in range(ds.sizes["point"]):
+            if domain_key(ds, p) != d:
+                continue
+            label = str(ds["point"].values[p])
+            s = series[label]
+            t = s["mean"]["time"].values
+            n_final = int(s["n"].max())
+            if n_final == 0:
+                continue
+            line = ax.plot(
+                t, s["mean"], lw=1.2, label=f"{label.split(',geometry')[0]} (n = {n_final})"
+            )[0]
+            ax.fill_between(
+                t,
+                s["mean"] - s["err"],
+                s["mean"] + s["err"],
+                color=line.get_color(),
+                alpha=0.25,
+                lw=0,
+            )
+        ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
+        ax.set_xlabel("t")
+        ax.set_title(d if d != "-" else name, fontsize=9)
+        ax.legend(fontsize=7, loc="best")
+    axes[0][0].set_ylabel("N_H / N^t (mean ± s.e.)")
+    fig.suptitle(f"{name}: fitness of H over time", fontsize=10)
+    fig.tight_layout()
+    FIGURES.mkdir(exist_ok=True)
+    path = FIGURES / f"{name}-fitness.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
+def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
+    if "region_fitness" not in ds:
+        return None
+    finished = ds.where(ds["finished"])
+    regions = region_fitness_series(finished).load()
+    print(f"### {name}: wall and bulk fitness of H (Fig. 4a)\n")
+    print("| pair | region | " + " | ".join(f"t = {t:g}" for t in TIMES) + " |")
+    print("| --- | --- | " + " | ".join("---" for _ in TIMES) + " |")
+    fig, axes = plt.subplots(
+        1, ds.sizes["point"], figsize=(4.2 * ds.sizes["point"], 3.4), sharey=True, squeeze=False
+    )
+    for p, ax in zip(range(ds.sizes["point"]), axes[0], strict=True):
+        label = str(ds["point"].values[p])
+        for region in regions["region"].values:
+            r = regions.isel(point=p).sel(region=region)
+            cells = [
+                fmt(
+                    float(r["mean"].sel(time=t, method="nearest")),
+                    float(r["err"].sel(time=t, method="nearest")),
+                )
+                for t in TIMES
+            ]
+            print(f"| {label} | {region} | " + " | ".join(cells) + " |")
+            t = r["time"].values
+            line = ax.plot(t, r["mean"], lw=1.2, label=str(region))[0]
+            ax.fill_between(
+                t,
+                r["mean"] - r["err"],
+                r["mean"] + r["err"],
+                color=line.get_color(),
+                alpha=0.25,
+                lw=0,
+            )
+        ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
+        ax.set_title(f"{label} (n = {int(regions['n'].isel(point=p).max())})", fontsize=9)
+        ax.set_xlabel("t")
+        ax.legend(fontsize=7)
+    axes[0][0].set_ylabel("local N_H / N^t")
+    fig.tight_layout()
+    path = FIGURES / f"{name}-regions.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    print()
+    return path
+
+
+def main() -> None:
+    print("# Validation at the paper's scale: measured results\n")
+    print(
+        "Written by `validation/paper_scale.py` from `validation/data/paper-*` "
+        "(finished runs only).\n"
+    )
+    print("## Progress and compute\n")
+    present = []
+    for name in STUDIES:
+        out = DATA / name
+        if read_index(out) is None:
+            print(f"### {name}\n\nNot started.\n")
+            continue
+        progress(name, out)
+        present.append(name)
+    print("## Fitness over time\n")
+    for name in present:
+        ds = load_study(DATA / name, "competition", incomplete=True)
+        if not bool(ds["finished"].any()):
+            print(f"### {name}\n\nNo finished competition run yet.\n")
+            continue
+        series = fitness_table(name, ds)
+        figure = plot_series(name, series, ds)
+        print(f"![{name}](figures-paper-scale/{figure.name})\n")
+        regions = disk_regions(name, ds)
+        if regions is not None:
+            print(f"![{name} regions](figures-paper-scale/{regions.name})\n")
+
+
+if __name__ == "__main__":
+    sys.exit(main())
