@@ -671,7 +671,7 @@ def test_sigterm_to_the_driver_checkpoints_the_running_runs_and_exits_143(kill_t
     finally:
         _kill_group(driver)
     assert driver.returncode == 143, stderr
-    assert "stopped by SIGTERM" in stderr
+    assert "stopped by SIGTERM; 1 running run checkpointed and marked interrupted" in stderr
     assert f"continue with: turnover sweep {kill_toml} --out {out} --resume" in stderr
     states = {run_id: e["state"] for run_id, e in read_index(out)["runs"].items()}
     assert states[running["run"]] == "interrupted"

@@ -175,9 +175,10 @@ def sweep(
                 write_index(out, index)
             if book.stop_signal is not None:
                 name = signal.Signals(book.stop_signal).name
-                stopped = sum(1 for e in index["runs"].values() if e["state"] == "interrupted")
+                n = book.interrupted_now
                 raise SweepInterrupted(
-                    f"{out}: stopped by {name}; {stopped} runs checkpointed and marked interrupted",
+                    f"{out}: stopped by {name}; {n} running run{'' if n == 1 else 's'} "
+                    "checkpointed and marked interrupted",
                     book.stop_signal,
                 )
     return SweepResult(
@@ -445,6 +446,8 @@ class _Book:
         self.name = ""
         self.plain = False
         self.finished_now = 0
+        # runs that this driver's stop interrupted (not those interrupted before it started)
+        self.interrupted_now = 0
         self.began = time.perf_counter()
         self.last_line = self.began
         self.saved = time.perf_counter()
@@ -549,6 +552,7 @@ class _Book:
             self.computed += bool(result.get("computed"))
         elif result is not None and result.get("state") == "interrupted":
             entry.update(state="interrupted", error=None)
+            self.interrupted_now += 1
             if self.stop_signal is None:  # a signal the run got itself (synchronous)
                 self.stop_signal = result.get("signum") or signal.SIGINT
         elif result is not None and result.get("state") == "not started":
