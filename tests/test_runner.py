@@ -315,6 +315,11 @@ def test_sigkill_then_resume_gives_the_files_of_an_uninterrupted_run(
     assert_runs_equal(reference, out)
 
 
+def _default_stop_signals() -> None:
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize(("signum", "code"), [(signal.SIGTERM, 143), (signal.SIGINT, 130)])
 def test_sigterm_and_sigint_checkpoint_mark_interrupted_and_say_how_to_continue(
     tmp_path, tiny_toml, reference, signum, code
@@ -329,6 +334,9 @@ def test_sigterm_and_sigint_checkpoint_mark_interrupted_and_say_how_to_continue(
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        # as from a terminal: a shell starts background jobs (a CI script run with &) with
+        # SIGINT ignored, and a run leaves an ignored signal ignored (nohup)
+        preexec_fn=_default_stop_signals,
     )
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and process.poll() is None:
