@@ -18,6 +18,7 @@ s_0 is taken about 1/2 with one degree of freedom per neutral run.
 
 from __future__ import annotations
 
+import math
 import sys
 from pathlib import Path
 
@@ -28,10 +29,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from turnover import load_study
+from turnover import Study, load_study
 from turnover.analysis import region_fitness_series
 from turnover.analysis.competition import competing_share
-from turnover.io.study_dir import read_attempts, read_index
+from turnover.io.study_dir import read_attempts, read_index, try_read_status
 
 ROOT = Path(__file__).resolve().parent
 DATA = ROOT / "data"
@@ -48,17 +49,67 @@ STUDIES = (
 TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
 
 
-def compute_used(out: Path) -> tuple[float, int]:
-    """Core-hours of the attempts that ended (one thread each) and the attempts killed without
-    an end record (their time is unknown)."""
-    seconds, killed = 0.0, 0
-    for path in sorted((out / "attempts").glob("*/*.jsonl")):
-        records = read_attempts(path)
-        starts = sum(1 for r in records if r["event"] == "start")
-        ends = [r for r in records if r["event"] == "end"]
-        seconds += sum(float(r.get("wall_s", 0.0)) for r in ends)
-        killed += starts - len(ends)
-    return seconds / 3600.0, killed
+def attempt_hours(out: Path, run_id: str) -> tuple[float, int]:
+    """Core-hours of a run's attempts that ended (one thread each) and its attempts killed
+    without an end record (their time is unknown)."""
+    records = read_attempts(out / "attempts" / f"{run_id}.jsonl")
+    ends = [r for r in records if r["event"] == "end"]
+    starts = sum(1 for r in records if r["event"] == "start")
+    return sum(float(r.get("wall_s", 0.0)) for r in ends) / 3600.0, starts - len(ends)
+
+
+def work(r) -> float:
+    """A run's work in node-free units: domain measure x time steps (the engine is O(N) and N
+    is proportional to the measure at homeostasis)."""
+    config = r.point.config
+    span = float(config.run["final_time"]) + float(config.run["equilibration_time"])
+    return config.domain.measure * span / float(config.dt)
+
+
+def costs() -> None:
+    """Per study: runs finished, compute used, and the compute left, at the rate per unit of
+    `work` that the finished runs of the same dimension measured (partly run runs counted by
+    the time they have left)."""
+    rows, used_work, used_hours = [], {1: 0.0, 2: 0.0}, {1: 0.0, 2: 0.0}
+    for name in STUDIES:
+        out = DATA / name
+        started = read_index(out) is not None
+        study = Study.from_toml(
+            out / "study.toml" if started else ROOT / "studies" / f"{name}.toml"
+        )
+        hours, killed, finished, left = 0.0, 0, 0, 0.0
+        for r in study.realisations():
+            dim = r.point.config.domain.dimension
+            h, k = attempt_hours(out, r.id) if started else (0.0, 0)
+            hours, killed = hours + h, killed + k
+            status = try_read_status(out / r.run_dir) if started else None
+            state = status.get("state") if status else None
+            if state == "finished":
+                finished += 1
+                used_work[dim] += work(r)
+                used_hours[dim] += h
+                continue
+            start = -float(r.point.config.run["equilibration_time"])
+            end = float(r.point.config.run["final_time"])
+            reached = float(status["time"]) if status else start
+            left += work(r) * (end - reached) / (end - start)
+        dims = {r.point.config.domain.dimension for r in study.realisations()}
+        rows.append((name, finished, len(study), hours, killed, left, dims))
+    print("| study | runs finished | core-hours used | core-hours left (estimate) |")
+    print("| --- | --- | --- | --- |")
+    total_used = total_left = 0.0
+    for name, finished, total, hours, killed, left, dims in rows:
+        rate = [used_hours[d] / used_work[d] for d in dims if used_work[d] > 0]
+        estimate = left * rate[0] if len(rate) == 1 else math.nan
+        total_used += hours
+        total_left += estimate
+        note = f" (+{killed} attempts without an end: running or killed)" if killed else ""
+        print(f"| {name} | {finished} of {total} | {hours:.1f}{note} | {estimate:.0f} |")
+    print(f"| all | | {total_used:.1f} | {total_left:.0f} |\n")
+    print(
+        "Left: at the core-hours per unit of work (domain measure x time steps) of the finished "
+        "runs of the same dimension, on this machine's shared cores.\n"
+    )
 
 
 def domain_key(ds: xr.Dataset, point: int) -> str:
@@ -75,17 +126,11 @@ def fmt(mean: float, err: float) -> str:
 
 def progress(name: str, out: Path) -> None:
     index = read_index(out)
-    hours, killed = compute_used(out)
     states: dict[str, dict[str, int]] = {}
     for entry in index["runs"].values():
         per = states.setdefault(entry["point"], {})
         per[entry["state"]] = per.get(entry["state"], 0) + 1
     print(f"### {name}\n")
-    print(
-        f"Compute used: {hours:.1f} core-hours"
-        + (f" (+{killed} killed attempts)" if killed else "")
-    )
-    print()
     print("| state point | finished | other |")
     print("| --- | --- | --- |")
     for point in index["points"]:
@@ -247,7 +292,9 @@ def main() -> None:
         "Written by `validation/paper_scale.py` from `validation/data/paper-*` "
         "(finished runs only).\n"
     )
-    print("## Progress and compute\n")
+    print("## Compute\n")
+    costs()
+    print("## Progress\n")
     present = []
     for name in STUDIES:
         out = DATA / name
