@@ -179,11 +179,10 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         cells = [fmt(float(m), float(e)) for m, e in zip(at["mean"], at["err"], strict=True)]
         n_final = int(n.sel(time=TIMES[-1], method="nearest"))
         z_final = float(z.sel(time=TIMES[-1], method="nearest"))
-        z_text = (
-            "neutral"
-            if neutral[p]
-            else (f"{z_final:+.1f} (s0 from {n0} runs)" if np.isfinite(z_final) else "-")
-        )
+        runs = f"{n0} neutral run{'' if n0 == 1 else 's'}"
+        z_text = f"{z_final:+.1f} (s0 of {runs})" if np.isfinite(z_final) else "-"
+        if neutral[p]:
+            z_text = "neutral"
         print(
             f"| {label.split(',geometry')[0]} | {domains[p]} | {n_final} | "
             + " | ".join(cells)
@@ -194,7 +193,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         if n0:
             at = ", ".join(f"{float(s0.sel(time=t, method='nearest')):.3f}" for t in TIMES)
             print(
-                f"Neutral spread s0 ({d}; {n0} runs) at t = "
+                f"Neutral spread s0 ({d}; {n0} run{'' if n0 == 1 else 's'}) at t = "
                 f"{', '.join(f'{t:g}' for t in TIMES)}: {at}\n"
             )
     return series
