@@ -174,7 +174,16 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         s0, n0 = spread[domains[p]]
         z = (mean - 0.5) / (s0 / np.sqrt(n.where(n > 0)))
         label = str(ds["point"].values[p])
-        series[label] = xr.Dataset({"mean": mean, "err": err, "n": n, "s0": s0, "z": z})
+        series[label] = xr.Dataset(
+            {
+                "mean": mean,
+                "err": err,
+                "n": n,
+                "s0": s0,
+                "z": z,
+                "runs": fp.dropna("realisation", how="all"),
+            }
+        )
         at = series[label].sel(time=list(TIMES), method="nearest")
         cells = [fmt(float(m), float(e)) for m, e in zip(at["mean"], at["err"], strict=True)]
         n_final = int(n.sel(time=TIMES[-1], method="nearest"))
@@ -202,7 +211,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
     domains = sorted({domain_key(ds, p) for p in range(ds.sizes["point"])})
     fig, axes = plt.subplots(
-        1, len(domains), figsize=(4.2 * len(domains), 3.4), sharey=True, squeeze=False
+        1, len(domains), figsize=(max(5.5, 4.2 * len(domains)), 3.6), sharey=True, squeeze=False
     )
     for ax, d in zip(axes[0], domains, strict=True):
         for p in range(ds.sizes["point"]):
@@ -225,11 +234,13 @@ def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Pat
                 alpha=0.25,
                 lw=0,
             )
+            for run in s["runs"].transpose("realisation", ...):  # each realisation, thin
+                ax.plot(t, run, lw=0.4, alpha=0.5, color=line.get_color())
         ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
         ax.set_xlabel("t")
         ax.set_title(d if d != "-" else name, fontsize=9)
         ax.legend(fontsize=7, loc="best")
-    axes[0][0].set_ylabel("N_H / N^t (mean ± s.e.)")
+    axes[0][0].set_ylabel("N_H / N^t (mean ± s.e.; thin: each run)")
     fig.suptitle(f"{name}: fitness of H over time", fontsize=10)
     fig.tight_layout()
     FIGURES.mkdir(exist_ok=True)
