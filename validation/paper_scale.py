@@ -47,6 +47,9 @@ STUDIES = (
     "paper-periodic-2d-dt1e-3",
 )
 TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
+#: The pairs whose outcome is measured against the box size, and the studies that hold them.
+BOX_PAIRS = ("H=2,L=-20", "H=0,L=0")
+BOX_STUDIES = ("paper-box-size", "paper-periodic-2d")
 
 
 def attempt_hours(out: Path, run_id: str) -> tuple[float, int]:
@@ -296,6 +299,98 @@ def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
     return path
 
 
+def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Path | None:
+    """E = 2 vs -20 and 0 vs 0 against the box side: the legs of paper-box-size and the 50 x 50
+    runs of paper-periodic-2d (its own seed: an independent sample), as time courses side by
+    side and the fitness at t = 5000 against the side."""
+    panels: dict[float, list[tuple[str, str, xr.Dataset]]] = {}
+    for name in BOX_STUDIES:
+        if name not in results:
+            continue
+        series, ds = results[name]
+        for label, s in series.items():
+            pair = label.split(",geometry")[0]
+            if pair not in BOX_PAIRS or int(s["n"].max()) == 0:
+                continue
+            side = round(math.sqrt(float(ds["measure"].sel(point=label))), 1)
+            panels.setdefault(side, []).append((pair, name, s))
+    if not panels:
+        return None
+    print("### The outcome against the box size\n")
+    print("| box | pair | study | n | t = 1000 | t = 3000 | t = 5000 | z at 5000 |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- |")
+    sides = sorted(panels)
+    fig, axes = plt.subplots(
+        1, len(sides) + 1, figsize=(3.6 * (len(sides) + 1), 3.4), squeeze=False
+    )
+    colors = {"H=2,L=-20": "C0", "H=0,L=0": "C1"}
+    styles = {"paper-box-size": "-", "paper-periodic-2d": "--"}
+    final = axes[0][-1]
+    for ax, side in zip(axes[0], sides, strict=False):
+        for pair, name, s in panels[side]:
+            at = s.sel(time=[1000.0, 3000.0, 5000.0], method="nearest")
+            n = int(at["n"][-1])
+            z = float(at["z"][-1])
+            z_text = "neutral" if pair == "H=0,L=0" else (f"{z:+.1f}" if np.isfinite(z) else "-")
+            cells = " | ".join(
+                fmt(float(m), float(e)) for m, e in zip(at["mean"], at["err"], strict=True)
+            )
+            print(f"| {side:g} x {side:g} | {pair} | {name} | {n} | {cells} | {z_text} |")
+            t = s["time"].values
+            ax.plot(
+                t,
+                s["mean"],
+                color=colors[pair],
+                ls=styles[name],
+                lw=1.2,
+                label=f"{pair}, {name} (n = {int(s['n'].max())})",
+            )
+            ax.fill_between(
+                t, s["mean"] - s["err"], s["mean"] + s["err"], color=colors[pair], alpha=0.2, lw=0
+            )
+            if pair == "H=2,L=-20" and n > 0:
+                final.errorbar(
+                    side,
+                    float(at["mean"][-1]),
+                    yerr=float(at["err"][-1]) if n > 1 else None,
+                    fmt="o" if name == "paper-box-size" else "s",
+                    color=colors[pair],
+                    capsize=3,
+                    label=f"2 vs -20, {name}",
+                )
+            if pair == "H=0,L=0" and n > 0:
+                s0 = float(s["s0"].sel(time=5000.0, method="nearest"))
+                final.errorbar(
+                    side + 0.6,
+                    0.5,
+                    yerr=s0,
+                    fmt="_",
+                    color=colors[pair],
+                    capsize=3,
+                    label=f"0 vs 0: 1/2 ± s0 (one run), {name}",
+                )
+        ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
+        ax.set_title(f"{side:g} x {side:g}", fontsize=9)
+        ax.set_xlabel("t")
+        ax.set_ylim(0.2, 0.85)
+        ax.legend(fontsize=6, loc="upper left")
+    axes[0][0].set_ylabel("N_H / N^t (mean ± s.e.)")
+    final.axhline(0.5, color="0.5", lw=0.6, ls=":")
+    final.set_xlim(15, 55)
+    final.set_xlabel("box side")
+    final.set_title("t = 5000 (72 generations)", fontsize=9)
+    final.set_ylim(0.2, 0.85)
+    final.legend(fontsize=6, loc="upper right")
+    fig.suptitle("E = 2 vs -20 and 0 vs 0 against the box size", fontsize=10)
+    fig.tight_layout()
+    FIGURES.mkdir(exist_ok=True)
+    path = FIGURES / "box-size-fitness.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    print()
+    return path
+
+
 def main() -> None:
     print("# Validation at the paper's scale: measured results\n")
     print(
@@ -314,17 +409,22 @@ def main() -> None:
         progress(name, out)
         present.append(name)
     print("## Fitness over time\n")
+    results = {}
     for name in present:
         ds = load_study(DATA / name, "competition", incomplete=True)
         if not bool(ds["finished"].any()):
             print(f"### {name}\n\nNo finished competition run yet.\n")
             continue
         series = fitness_table(name, ds)
+        results[name] = (series, ds)
         figure = plot_series(name, series, ds)
         print(f"![{name}](figures-paper-scale/{figure.name})\n")
         regions = disk_regions(name, ds)
         if regions is not None:
             print(f"![{name} regions](figures-paper-scale/{regions.name})\n")
+    figure = box_size(results)
+    if figure is not None:
+        print(f"![box size](figures-paper-scale/{figure.name})\n")
 
 
 if __name__ == "__main__":
