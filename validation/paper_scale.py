@@ -29,7 +29,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
 
-from turnover import Study, load_study
+from turnover import Study, StudyError, load_study
 from turnover.analysis import region_fitness_series
 from turnover.analysis.competition import competing_share
 from turnover.io.study_dir import read_attempts, read_index, try_read_status
@@ -78,9 +78,9 @@ def costs() -> None:
     for name in STUDIES:
         out = DATA / name
         started = read_index(out) is not None
-        study = Study.from_toml(
-            out / "study.toml" if started else ROOT / "studies" / f"{name}.toml"
-        )
+        # The committed study file, not the directory's copy: a directory run with part of a
+        # sweep (decision 0018) holds only the points run so far.
+        study = Study.from_toml(ROOT / "studies" / f"{name}.toml")
         hours, killed, finished, left = 0.0, 0, 0, 0.0
         for r in study.realisations():
             dim = r.point.config.domain.dimension
@@ -129,20 +129,22 @@ def fmt(mean: float, err: float) -> str:
 
 
 def progress(name: str, out: Path) -> None:
-    index = read_index(out)
+    """Runs per state point of the committed study file, by state (a point the directory does
+    not hold yet counts as pending)."""
+    study = Study.from_toml(ROOT / "studies" / f"{name}.toml")
     states: dict[str, dict[str, int]] = {}
-    for entry in index["runs"].values():
-        per = states.setdefault(entry["point"], {})
-        per[entry["state"]] = per.get(entry["state"], 0) + 1
+    for r in study.realisations():
+        status = try_read_status(out / r.run_dir)
+        state = status.get("state", "pending") if status else "pending"
+        per = states.setdefault(r.point.label, {})
+        per[state] = per.get(state, 0) + 1
     print(f"### {name}\n")
     print("| state point | finished | other |")
     print("| --- | --- | --- |")
-    for point in index["points"]:
-        per = states.get(point["label"], {})
+    for label, per in states.items():
+        total = sum(per.values())
         other = ", ".join(f"{n} {s}" for s, n in sorted(per.items()) if s != "finished") or "-"
-        print(
-            f"| {point['label']} | {per.get('finished', 0)} of {point['realisations']} | {other} |"
-        )
+        print(f"| {label} | {per.get('finished', 0)} of {total} | {other} |")
     print()
 
 
@@ -412,8 +414,9 @@ def main() -> None:
     print("## Fitness over time\n")
     results = {}
     for name in present:
-        ds = load_study(DATA / name, "competition", incomplete=True)
-        if not bool(ds["finished"].any()):
+        try:
+            ds = load_study(DATA / name, "competition", incomplete=True)
+        except StudyError:  # no competition run has finished yet
             print(f"### {name}\n\nNo finished competition run yet.\n")
             continue
         series = fitness_table(name, ds)
