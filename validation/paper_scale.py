@@ -53,6 +53,17 @@ BOX_PAIRS = ("H=2,L=-20", "H=0,L=0")
 BOX_STUDIES = ("paper-box-size", "paper-periodic-2d")
 
 
+def committed_study(name: str) -> Study:
+    """The study of `name` from its committed file, not the directory's copy: a directory run
+    with part of a sweep (decision 0018) holds only the points run so far."""
+    return Study.from_toml(ROOT / "studies" / f"{name}.toml")
+
+
+def pair_of(label: str) -> str:
+    """A state point's pair ("H=2,L=-20"), without the sweep axes of the label."""
+    return label.split(",geometry")[0]
+
+
 def attempt_hours(out: Path, run_id: str) -> tuple[float, int]:
     """Core-hours of a run's attempts that ended (one thread each) and its attempts killed
     without an end record (their time is unknown)."""
@@ -78,9 +89,7 @@ def costs() -> None:
     for name in STUDIES:
         out = DATA / name
         started = read_index(out) is not None
-        # The committed study file, not the directory's copy: a directory run with part of a
-        # sweep (decision 0018) holds only the points run so far.
-        study = Study.from_toml(ROOT / "studies" / f"{name}.toml")
+        study = committed_study(name)
         hours, killed, finished, left = 0.0, 0, 0, 0.0
         for r in study.realisations():
             dim = r.point.config.domain.dimension
@@ -131,7 +140,7 @@ def fmt(mean: float, err: float) -> str:
 def progress(name: str, out: Path) -> None:
     """Runs per state point of the committed study file, by state (a point the directory does
     not hold yet counts as pending)."""
-    study = Study.from_toml(ROOT / "studies" / f"{name}.toml")
+    study = committed_study(name)
     states: dict[str, dict[str, int]] = {}
     for r in study.realisations():
         status = try_read_status(out / r.run_dir)
@@ -199,7 +208,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         if neutral[p]:
             z_text = "neutral"
         print(
-            f"| {label.split(',geometry')[0]} | {domains[p]} | {n_final} | "
+            f"| {pair_of(label)} | {domains[p]} | {n_final} | "
             + " | ".join(cells)
             + f" | {z_text} |"
         )
@@ -229,9 +238,7 @@ def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Pat
             n_final = int(s["n"].max())
             if n_final == 0:
                 continue
-            line = ax.plot(
-                t, s["mean"], lw=1.2, label=f"{label.split(',geometry')[0]} (n = {n_final})"
-            )[0]
+            line = ax.plot(t, s["mean"], lw=1.2, label=f"{pair_of(label)} (n = {n_final})")[0]
             ax.fill_between(
                 t,
                 s["mean"] - s["err"],
@@ -312,7 +319,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
             continue
         series, ds = results[name]
         for label, s in series.items():
-            pair = label.split(",geometry")[0]
+            pair = pair_of(label)
             if pair not in BOX_PAIRS or int(s["n"].max()) == 0:
                 continue
             side = round(math.sqrt(float(ds["measure"].sel(point=label))), 1)
