@@ -353,7 +353,7 @@ mod avx2 {
 
     use std::arch::x86_64::*;
 
-    use super::{finish, pair_force, Job, Vec2};
+    use super::{finish, pair_force, DeadContactRule, Job, Vec2};
 
     /// Forces of nodes first .. first + out.len().
     ///
@@ -365,14 +365,34 @@ mod avx2 {
         first: usize,
         out: &mut [Vec2],
     ) {
-        let (ctx, law, space, nodes, neighbors) = (job.ctx, &job.law, &job.space, job.nodes, job.neighbors);
-        let weight = &ctx.factors.node_product;
+        let (factors, nodes) = (&job.ctx.factors, job.nodes);
         // the list's entries are below its node count (`NeighborList::build`), which makes
-        // every load below in bounds
-        assert!(weight.len() == nodes.len() && neighbors.node_count() == nodes.len());
-        if !space.one_shift || ctx.params.dead_contact_rule != crate::params::DeadContactRule::Product {
+        // every load in `quads` in bounds
+        assert!(factors.node_product.len() == nodes.len() && job.neighbors.node_count() == nodes.len());
+        assert!(2 * factors.weight.len() == nodes.len() && 2 * factors.scale.len() == nodes.len());
+        if !job.space.one_shift {
             return super::chunk::<PX, PY, WALL>(job, first, out);
         }
+        // the rule as a compile-time parameter, so that each rule's quad loop has no branch on it
+        match job.ctx.params.dead_contact_rule {
+            DeadContactRule::Product => quads::<PX, PY, WALL, false>(job, first, out),
+            DeadContactRule::Min => quads::<PX, PY, WALL, true>(job, first, out),
+        }
+    }
+
+    /// `chunk` with the pair weight of the "min" rule (MIN) or of the "product" rule.
+    ///
+    /// # Safety
+    /// The CPU must support AVX2, and `chunk`'s assertions must hold.
+    #[target_feature(enable = "avx2")]
+    unsafe fn quads<const PX: bool, const PY: bool, const WALL: bool, const MIN: bool>(
+        job: &Job,
+        first: usize,
+        out: &mut [Vec2],
+    ) {
+        let (ctx, law, space, nodes, neighbors) = (job.ctx, &job.law, &job.space, job.nodes, job.neighbors);
+        let weight = &ctx.factors.node_product;
+        let (cell_weight, cell_scale) = (&ctx.factors.weight, &ctx.factors.scale);
         let base = nodes.as_ptr() as *const f64;
         let k = _mm256_set1_pd(law.k);
         let contact = _mm256_set1_pd(law.contact);
@@ -384,6 +404,8 @@ mod avx2 {
             let x = nodes[a];
             let (xa, ya) = (_mm256_set1_pd(x[0]), _mm256_set1_pd(x[1]));
             let wa = _mm256_set1_pd(weight[a]);
+            let (wa_cell, sa) =
+                if MIN { (_mm256_set1_pd(cell_weight[a / 2]), _mm256_set1_pd(cell_scale[a / 2])) } else { (wa, wa) };
             let mut f = _mm_setzero_pd();
             for q in neighbors.of(a).chunks(4) {
                 if q.len() <= 2 {
@@ -425,14 +447,16 @@ mod avx2 {
                     f = _mm_loadu_pd(acc.as_ptr());
                     continue;
                 }
-                let wb = _mm256_set_pd(
-                    *weight.get_unchecked(j3),
-                    *weight.get_unchecked(j2),
-                    *weight.get_unchecked(j1),
-                    *weight.get_unchecked(j0),
-                );
-                // `pair_magnitude` with w = w_a w_b, operation by operation
-                let w = _mm256_mul_pd(wa, wb);
+                let w = if MIN {
+                    // `pair_weight`'s (w_i w_j) min(S_i, S_j); minpd equals f64::min on the
+                    // finite scales
+                    let wb = gather(cell_weight, [j0 / 2, j1 / 2, j2 / 2, j3 / 2]);
+                    let sb = gather(cell_scale, [j0 / 2, j1 / 2, j2 / 2, j3 / 2]);
+                    _mm256_mul_pd(_mm256_mul_pd(wa_cell, wb), _mm256_min_pd(sa, sb))
+                } else {
+                    _mm256_mul_pd(wa, gather(weight, [j0, j1, j2, j3]))
+                };
+                // `pair_magnitude` with that w, operation by operation
                 let r = _mm256_sqrt_pd(r2);
                 let delta = _mm256_max_pd(_mm256_sub_pd(contact, r), zero);
                 let kwd = _mm256_mul_pd(_mm256_mul_pd(k, w), delta);
@@ -456,6 +480,21 @@ mod avx2 {
             _mm_storeu_pd(sum.as_mut_ptr(), f);
             *f_out = finish::<WALL>(job, a, sum);
         }
+    }
+
+    /// values[i] for the four indices, lane l holding index l.
+    ///
+    /// # Safety
+    /// Every index must be below values.len().
+    #[target_feature(enable = "avx2")]
+    #[inline]
+    unsafe fn gather(values: &[f64], i: [usize; 4]) -> __m256d {
+        _mm256_set_pd(
+            *values.get_unchecked(i[3]),
+            *values.get_unchecked(i[2]),
+            *values.get_unchecked(i[1]),
+            *values.get_unchecked(i[0]),
+        )
     }
 
     /// `Space::image_1` of four separations: d - L where d > L/2, d + L where d < -L/2.

@@ -5,18 +5,26 @@ mod common;
 
 use common::*;
 use turnover_core::domain::Domain;
+use turnover_core::lifecycle::degradation_scale;
+use turnover_core::params::DeadContactRule;
 use turnover_core::Simulation;
 
 fn norm(v: [f64; 2]) -> f64 {
     (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
+const RULES: [DeadContactRule; 2] = [DeadContactRule::Product, DeadContactRule::Min];
+
 #[test]
 fn fast_forces_match_all_pairs_reference_in_every_geometry() {
-    for (kind, size, n) in
+    for (kind, size, n, rule) in
         [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
+            .into_iter()
+            .flat_map(|(kind, size, n)| RULES.map(|rule| (kind, size, n, rule)))
     {
-        let cfg = config(kind, size, &[-5.0, 3.0]).resolve().unwrap();
+        let mut cfg = config(kind, size, &[-5.0, 3.0]);
+        cfg.model.dead_contact_rule = rule;
+        let cfg = cfg.resolve().unwrap();
         let domain = Domain::from_geometry(&cfg.geometry);
         let cells = random_cells(&domain, n, 11, 0.0, 2);
         let mut sim = Simulation::from_cells(cfg.clone(), 1, 0.0, cells).unwrap();
@@ -25,7 +33,7 @@ fn fast_forces_match_all_pairs_reference_in_every_geometry() {
         let fast_nodes: Vec<_> = fast.node_forces.iter().flatten().copied().collect();
         let scale = f_ref.iter().map(|v| norm(*v)).fold(0.0, f64::max);
         assert!(scale > 1.0, "{kind:?}: the random configuration should have contacts");
-        assert!(max_abs_diff(&fast_nodes, &f_ref) < 1e-12 * scale, "{kind:?}");
+        assert!(max_abs_diff(&fast_nodes, &f_ref) < 1e-12 * scale, "{kind:?} {rule:?}");
         for (a, b) in fast.backbone_force.iter().zip(&fs_ref) {
             assert!((a - b).abs() < 1e-12 * (1.0 + b.abs()));
         }
@@ -116,9 +124,34 @@ fn dead_cell_forces_scale_with_degradation() {
     }
 }
 
+/// Two dead cells in contact: under the "min" rule W = min(S_1, S_2), under "product" S_1 S_2
+/// (docs/model.md, Pair weight), so the "min" force is the product one divided by the larger S.
+#[test]
+fn dead_pairs_follow_the_chosen_contact_rule() {
+    let e = 2.0;
+    let (s0, s1) = (degradation_scale(e, 0.3), degradation_scale(e, 0.6));
+    for (rule, w) in [(DeadContactRule::Product, s0 * s1), (DeadContactRule::Min, s0.min(s1))] {
+        let mut cfg = config(GeometryKind::Periodic2d, 10.0, &[e]);
+        cfg.model.dead_contact_rule = rule;
+        let cfg = cfg.resolve().unwrap();
+        let mut cells = vec![cell(0, [5.0, 5.0], 0.0, 0.0, 1.0), cell(1, [5.9, 5.0], 0.0, 0.0, 1.0)];
+        for (c, g_deg) in cells.iter_mut().zip([0.3, 0.6]) {
+            c.alive = false;
+            c.death_time = -g_deg * cfg.model.degradation_time;
+        }
+        let mut sim = Simulation::from_cells(cfg, 1, 0.0, cells).unwrap();
+        let f = sim.forces();
+        // both nodes of each round cell overlap both of the other's by 0.1
+        let expected = 2.0 * 100.0 * w * 0.1f64.powf(1.5);
+        assert!((f.node_forces[1][0][0] - expected).abs() < 1e-12, "{rule:?}");
+    }
+    assert!(s0 > s1 && s1 > 0.0 && s0 < 1.0, "both cells partly degraded: {s0}, {s1}");
+}
+
 /// The AVX2 kernel and the portable one do the same IEEE operations in the same order: their
 /// forces, and whole trajectories with growth, division, death and degradation, agree bit for
-/// bit in every geometry (decision 0013). On a CPU without AVX2 only the portable path runs.
+/// bit in every geometry and under both dead-pair rules (decision 0013). On a CPU without AVX2
+/// only the portable path runs.
 #[test]
 fn every_kernel_path_gives_the_same_bits() {
     use turnover_core::forces::KernelPath;
@@ -126,10 +159,14 @@ fn every_kernel_path_gives_the_same_bits() {
         eprintln!("this CPU has no AVX2: only the portable kernel runs here");
         return;
     }
-    for (kind, size, n) in
+    for (kind, size, n, rule) in
         [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
+            .into_iter()
+            .flat_map(|(kind, size, n)| RULES.map(|rule| (kind, size, n, rule)))
     {
-        let cfg = config(kind, size, &[-5.0, 3.0]).resolve().unwrap();
+        let mut cfg = config(kind, size, &[-5.0, 3.0]);
+        cfg.model.dead_contact_rule = rule;
+        let cfg = cfg.resolve().unwrap();
         let domain = Domain::from_geometry(&cfg.geometry);
         let mut cells = random_cells(&domain, n, 11, 0.0, 2);
         // two coincident nodes of different cells: the kernel's scalar branch
@@ -148,11 +185,11 @@ fn every_kernel_path_gives_the_same_bits() {
         let bits = |f: &turnover_core::ForceReport| -> Vec<u64> {
             f.node_forces.iter().flatten().flatten().map(|x| x.to_bits()).collect()
         };
-        assert_eq!(bits(&f_portable), bits(&f_avx2), "{kind:?}: forces of the start state");
-        assert_eq!(bits(&g_portable), bits(&g_avx2), "{kind:?}: forces after 3000 steps");
+        assert_eq!(bits(&f_portable), bits(&f_avx2), "{kind:?} {rule:?}: forces of the start state");
+        assert_eq!(bits(&g_portable), bits(&g_avx2), "{kind:?} {rule:?}: forces after 3000 steps");
         // Debug prints every f64 to its shortest round-trip form (NaN included, which == is not)
-        assert_eq!(format!("{c_portable:?}"), format!("{c_avx2:?}"), "{kind:?}: cells after 3000 steps");
-        assert!(c_portable.alive.iter().any(|a| !a), "{kind:?}: the run should have dead cells");
+        assert_eq!(format!("{c_portable:?}"), format!("{c_avx2:?}"), "{kind:?} {rule:?}: cells after 3000 steps");
+        assert!(c_portable.alive.iter().any(|a| !a), "{kind:?} {rule:?}: the run should have dead cells");
     }
 }
 

@@ -5,7 +5,7 @@
 
 use turnover_core::domain::{Domain, Vec2};
 use turnover_core::lifecycle::{degradation_scale, growth_regulation, node_weight};
-use turnover_core::params::{CloneSpec, Config, Geometry};
+use turnover_core::params::{CloneSpec, Config, DeadContactRule, Geometry};
 use turnover_core::{Cell, Cells};
 
 /// The three kinds of geometry, for tests that loop over them with one size number each.
@@ -88,7 +88,7 @@ pub fn nodes(cells: &Cells, one_d: bool) -> Vec<Vec2> {
 }
 
 /// Reference external node forces and backbone forces: every pair of nodes of different cells,
-/// straight from docs/model.md, Contact force to Dead-cell softening (product rule for dead pairs).
+/// straight from docs/model.md, Contact force to Dead-cell softening (either dead_contact_rule).
 pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, Vec<f64>) {
     let m = &cfg.model;
     let domain = Domain::from_geometry(&cfg.geometry);
@@ -116,7 +116,11 @@ pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, V
             let r = (d[0] * d[0] + d[1] * d[1]).sqrt();
             let delta = 2.0 * m.node_radius - r;
             if delta > 0.0 && r > 0.0 {
-                let mag = m.hertz_stiffness * w[a / 2] * w[b / 2] * s[a / 2] * s[b / 2] * delta.powf(1.5);
+                let dead = match m.dead_contact_rule {
+                    DeadContactRule::Product => s[a / 2] * s[b / 2],
+                    DeadContactRule::Min => s[a / 2].min(s[b / 2]),
+                };
+                let mag = m.hertz_stiffness * w[a / 2] * w[b / 2] * dead * delta.powf(1.5);
                 f[a][0] += mag * d[0] / r;
                 f[a][1] += mag * d[1] / r;
             }
