@@ -43,6 +43,7 @@ STUDIES = (
     "paper-periodic-2d-steepness",
     "paper-box-size",
     "paper-steepness-20",
+    "paper-dead-min-20",
     "paper-disk",
     "paper-periodic-1d",
     "paper-periodic-2d-dt1e-3",
