@@ -1,5 +1,6 @@
 //! Whole steps: the engine against the reference step, thread-count and checkpoint
-//! bit-identity, division continuity (docs/model.md, Contact force), blow-up detection.
+//! bit-identity, division continuity (docs/model.md, Contact force), blow-up detection, the
+//! label symmetry of neutral pairs.
 
 mod common;
 
@@ -234,4 +235,40 @@ fn runaway_population_is_stopped_with_a_clear_error() {
     let err = sim.advance(20_000).unwrap_err().to_string();
     assert!(err.contains("run.max_cells = 30") && err.contains("step "), "{err}");
     assert!(sim.cells().len() > 30);
+}
+
+/// A neutral pair (two clones with the same parameters) is the drift control of every
+/// competition study, which reads its N_H / N^t against exactly 1/2: that needs the dynamics to
+/// see a clone only through its parameters. Swapping the labels of every cell must give the very
+/// same trajectory, bit for bit, with the labels swapped (births, deaths and degradation included).
+#[test]
+fn neutral_pairs_do_not_depend_on_the_labels() {
+    let mut cfg = config(GeometryKind::Periodic2d, 12.0, &[2.0, 2.0]);
+    cfg.model.death_rate = 0.2;
+    cfg.model.growth_rate = 1.0;
+    let cfg = cfg.resolve().unwrap();
+    let domain = Domain::from_geometry(&cfg.geometry);
+    let cells = random_cells(&domain, 160, 3, 0.0, 2);
+    let swapped: Vec<_> = cells
+        .iter()
+        .cloned()
+        .map(|mut c| {
+            c.clone = 1 - c.clone;
+            c
+        })
+        .collect();
+    let mut a = Simulation::from_cells(cfg.clone(), 7, 0.0, cells).unwrap();
+    let mut b = Simulation::from_cells(cfg, 7, 0.0, swapped).unwrap();
+    a.advance(6000).unwrap();
+    b.advance(6000).unwrap();
+    let (ca, cb) = (a.cells(), b.cells());
+    assert!(ca.id.iter().filter(|&&id| id >= 160).count() > 40, "divisions happened");
+    assert!(ca.alive.iter().any(|x| !x), "dead cells present");
+    assert!(ca.clone.iter().any(|&c| c == 0) && ca.clone.iter().any(|&c| c == 1), "both clones present");
+    let unswapped = {
+        let mut c = cb.clone();
+        c.clone.iter_mut().for_each(|k| *k = 1 - *k);
+        c
+    };
+    assert_same_cells(ca, &unswapped);
 }
