@@ -264,7 +264,7 @@ fn neutral_pairs_do_not_depend_on_the_labels() {
     let (ca, cb) = (a.cells(), b.cells());
     assert!(ca.id.iter().filter(|&&id| id >= 160).count() > 40, "divisions happened");
     assert!(ca.alive.iter().any(|x| !x), "dead cells present");
-    assert!(ca.clone.iter().any(|&c| c == 0) && ca.clone.iter().any(|&c| c == 1), "both clones present");
+    assert!(ca.clone.contains(&0) && ca.clone.contains(&1), "both clones present");
     let unswapped = {
         let mut c = cb.clone();
         c.clone.iter_mut().for_each(|k| *k = 1 - *k);
