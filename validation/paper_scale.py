@@ -44,6 +44,7 @@ STUDIES = (
     "paper-box-size",
     "paper-steepness-20",
     "paper-dead-min-20",
+    "paper-degrade-backbone-20",
     "paper-disk",
     "paper-periodic-1d",
     "paper-periodic-2d-dt1e-3",
