@@ -450,8 +450,8 @@ mod avx2 {
                 let w = if MIN {
                     // `pair_weight`'s (w_i w_j) min(S_i, S_j); minpd equals f64::min on the
                     // finite scales
-                    let wb = gather(cell_weight, [j0 / 2, j1 / 2, j2 / 2, j3 / 2]);
-                    let sb = gather(cell_scale, [j0 / 2, j1 / 2, j2 / 2, j3 / 2]);
+                    let cells = [j0 / 2, j1 / 2, j2 / 2, j3 / 2];
+                    let (wb, sb) = (gather(cell_weight, cells), gather(cell_scale, cells));
                     _mm256_mul_pd(_mm256_mul_pd(wa_cell, wb), _mm256_min_pd(sa, sb))
                 } else {
                     _mm256_mul_pd(wa, gather(weight, [j0, j1, j2, j3]))

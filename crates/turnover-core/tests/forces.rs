@@ -13,15 +13,16 @@ fn norm(v: [f64; 2]) -> f64 {
     (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
-const RULES: [DeadContactRule; 2] = [DeadContactRule::Product, DeadContactRule::Min];
+/// Each geometry (kind, size, cell count) of the kernel tests under each dead-pair rule.
+fn geometries_and_rules() -> impl Iterator<Item = (GeometryKind, f64, usize, DeadContactRule)> {
+    [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
+        .into_iter()
+        .flat_map(|(kind, size, n)| [DeadContactRule::Product, DeadContactRule::Min].map(|rule| (kind, size, n, rule)))
+}
 
 #[test]
 fn fast_forces_match_all_pairs_reference_in_every_geometry() {
-    for (kind, size, n, rule) in
-        [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
-            .into_iter()
-            .flat_map(|(kind, size, n)| RULES.map(|rule| (kind, size, n, rule)))
-    {
+    for (kind, size, n, rule) in geometries_and_rules() {
         let mut cfg = config(kind, size, &[-5.0, 3.0]);
         cfg.model.dead_contact_rule = rule;
         let cfg = cfg.resolve().unwrap();
@@ -159,11 +160,7 @@ fn every_kernel_path_gives_the_same_bits() {
         eprintln!("this CPU has no AVX2: only the portable kernel runs here");
         return;
     }
-    for (kind, size, n, rule) in
-        [(GeometryKind::Periodic2d, 12.0, 220), (GeometryKind::Disk, 7.0, 200), (GeometryKind::Periodic1d, 60.0, 70)]
-            .into_iter()
-            .flat_map(|(kind, size, n)| RULES.map(|rule| (kind, size, n, rule)))
-    {
+    for (kind, size, n, rule) in geometries_and_rules() {
         let mut cfg = config(kind, size, &[-5.0, 3.0]);
         cfg.model.dead_contact_rule = rule;
         let cfg = cfg.resolve().unwrap();
