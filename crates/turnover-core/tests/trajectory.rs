@@ -6,14 +6,21 @@ mod common;
 
 use common::*;
 use turnover_core::domain::Domain;
+use turnover_core::params::DeadContactRule;
 use turnover_core::{checkpoint, Simulation};
 
 #[test]
 fn engine_steps_match_the_reference_step_with_lifecycle() {
-    for (kind, size, n) in
-        [(GeometryKind::Periodic2d, 10.0, 110), (GeometryKind::Disk, 6.0, 90), (GeometryKind::Periodic1d, 50.0, 45)]
-    {
-        let mut cfg = config(kind, size, &[-2.0, 5.0]);
+    // degrade_backbone = true only in the box: the dead cells' springs are geometry-blind.
+    for (geometry, size, n, degrade_backbone) in [
+        (GeometryKind::Periodic2d, 10.0, 110, false),
+        (GeometryKind::Periodic2d, 10.0, 110, true),
+        (GeometryKind::Disk, 6.0, 90, false),
+        (GeometryKind::Periodic1d, 50.0, 45, false),
+    ] {
+        let what = format!("{geometry:?}, degrade_backbone = {degrade_backbone}");
+        let mut cfg = config(geometry, size, &[-2.0, 5.0]);
+        cfg.model.degrade_backbone = degrade_backbone;
         cfg.model.death_rate = 0.0; // the reference draws no random numbers
         cfg.model.growth_rate = 20.0; // fast growth: divisions happen within the test
         cfg.dt = 2e-4;
@@ -28,17 +35,17 @@ fn engine_steps_match_the_reference_step_with_lifecycle() {
         }
         sim.advance(400).unwrap();
         let c = sim.cells();
-        assert_eq!(c.id, reference.id, "{kind:?}: same cells (births and removals)");
-        assert!(c.id.len() > n, "{kind:?}: divisions happened");
-        assert!(reference.alive.iter().filter(|a| !**a).count() < n / 5, "{kind:?}: removals happened");
+        assert_eq!(c.id, reference.id, "{what}: same cells (births and removals)");
+        assert!(c.id.len() > n, "{what}: divisions happened");
+        assert!(reference.alive.iter().filter(|a| !**a).count() < n / 5, "{what}: removals happened");
         let dc = max_abs_diff(&c.center, &reference.center);
-        assert!(dc < 1e-9, "{kind:?}: centres differ by {dc}");
+        assert!(dc < 1e-9, "{what}: centres differ by {dc}");
         for i in 0..c.len() {
             assert!((c.separation[i] - reference.separation[i]).abs() < 1e-9);
             assert!((c.growth_progress[i] - reference.growth_progress[i]).abs() < 1e-9);
             let da = (c.angle[i] - reference.angle[i] + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
                 - std::f64::consts::PI;
-            assert!(da.abs() < 1e-7, "{kind:?}: angle of cell {i} differs by {da}");
+            assert!(da.abs() < 1e-7, "{what}: angle of cell {i} differs by {da}");
         }
     }
 }
@@ -243,32 +250,39 @@ fn runaway_population_is_stopped_with_a_clear_error() {
 /// same trajectory, bit for bit, with the labels swapped (births, deaths and degradation included).
 #[test]
 fn neutral_pairs_do_not_depend_on_the_labels() {
-    let mut cfg = config(GeometryKind::Periodic2d, 12.0, &[2.0, 2.0]);
-    cfg.model.death_rate = 0.2;
-    cfg.model.growth_rate = 1.0;
-    let cfg = cfg.resolve().unwrap();
-    let domain = Domain::from_geometry(&cfg.geometry);
-    let cells = random_cells(&domain, 160, 3, 0.0, 2);
-    let swapped: Vec<_> = cells
-        .iter()
-        .cloned()
-        .map(|mut c| {
-            c.clone = 1 - c.clone;
+    // The model variants of the paper-scale studies (docs/validation.md) each run a neutral pair.
+    for (rule, degrade_backbone) in
+        [(DeadContactRule::Product, false), (DeadContactRule::Min, false), (DeadContactRule::Product, true)]
+    {
+        let mut cfg = config(GeometryKind::Periodic2d, 12.0, &[2.0, 2.0]);
+        cfg.model.death_rate = 0.2;
+        cfg.model.growth_rate = 1.0;
+        cfg.model.dead_contact_rule = rule;
+        cfg.model.degrade_backbone = degrade_backbone;
+        let cfg = cfg.resolve().unwrap();
+        let domain = Domain::from_geometry(&cfg.geometry);
+        let cells = random_cells(&domain, 160, 3, 0.0, 2);
+        let swapped: Vec<_> = cells
+            .iter()
+            .cloned()
+            .map(|mut c| {
+                c.clone = 1 - c.clone;
+                c
+            })
+            .collect();
+        let mut a = Simulation::from_cells(cfg.clone(), 7, 0.0, cells).unwrap();
+        let mut b = Simulation::from_cells(cfg, 7, 0.0, swapped).unwrap();
+        a.advance(6000).unwrap();
+        b.advance(6000).unwrap();
+        let (ca, cb) = (a.cells(), b.cells());
+        assert!(ca.id.iter().filter(|&&id| id >= 160).count() > 40, "divisions happened");
+        assert!(ca.alive.iter().any(|x| !x), "dead cells present");
+        assert!(ca.clone.contains(&0) && ca.clone.contains(&1), "both clones present");
+        let unswapped = {
+            let mut c = cb.clone();
+            c.clone.iter_mut().for_each(|k| *k = 1 - *k);
             c
-        })
-        .collect();
-    let mut a = Simulation::from_cells(cfg.clone(), 7, 0.0, cells).unwrap();
-    let mut b = Simulation::from_cells(cfg, 7, 0.0, swapped).unwrap();
-    a.advance(6000).unwrap();
-    b.advance(6000).unwrap();
-    let (ca, cb) = (a.cells(), b.cells());
-    assert!(ca.id.iter().filter(|&&id| id >= 160).count() > 40, "divisions happened");
-    assert!(ca.alive.iter().any(|x| !x), "dead cells present");
-    assert!(ca.clone.contains(&0) && ca.clone.contains(&1), "both clones present");
-    let unswapped = {
-        let mut c = cb.clone();
-        c.clone.iter_mut().for_each(|k| *k = 1 - *k);
-        c
-    };
-    assert_same_cells(ca, &unswapped);
+        };
+        assert_same_cells(ca, &unswapped);
+    }
 }

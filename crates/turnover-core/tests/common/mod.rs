@@ -88,7 +88,8 @@ pub fn nodes(cells: &Cells, one_d: bool) -> Vec<Vec2> {
 }
 
 /// Reference external node forces and backbone forces: every pair of nodes of different cells,
-/// straight from docs/model.md, Contact force to Dead-cell softening (either dead_contact_rule).
+/// straight from docs/model.md, Contact force to Dead-cell softening (either dead_contact_rule,
+/// either degrade_backbone).
 pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, Vec<f64>) {
     let m = &cfg.model;
     let domain = Domain::from_geometry(&cfg.geometry);
@@ -139,7 +140,13 @@ pub fn reference_forces(cfg: &Config, cells: &Cells, time: f64) -> (Vec<Vec2>, V
     let fs = (0..n)
         .map(|i| {
             let d = 2.0 * m.node_radius * cells.growth_progress[i] - cells.separation[i];
-            k_int * d.signum() * d.abs().powf(1.5)
+            let f_s = k_int * d.signum() * d.abs().powf(1.5);
+            // Backbone spring: a dead cell's own spring softens with S only under degrade_backbone.
+            if m.degrade_backbone {
+                f_s * s[i]
+            } else {
+                f_s
+            }
         })
         .collect();
     (f, fs)
