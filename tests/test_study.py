@@ -39,6 +39,22 @@ def study(text: str = BASE, **kwargs) -> Study:
     return Study.from_toml_text(text, source="s.toml", **kwargs)
 
 
+VALIDATION = Path(__file__).resolve().parent.parent / "validation" / "studies"
+
+
+@pytest.mark.parametrize("path", sorted(VALIDATION.glob("*.toml")), ids=lambda p: p.stem)
+def test_the_validation_studies_load_with_distinct_seeds(path):
+    """Every committed validation study parses and resolves (a typo would otherwise show only
+    when its sweep starts), and no two of its runs share a seed."""
+    study = Study.from_toml(path)
+    seeds = [r.seed for r in study.realisations()]
+    assert len(seeds) == len(set(seeds)) > 0
+    if path.stem.startswith("paper-"):  # docs/validation.md, At the paper's scale
+        cfg = study.points[0].config
+        assert (cfg.run["equilibration_time"], cfg.run["final_time"]) == (1000.0, 5000.0)
+        assert cfg.dt == (1e-3 if path.stem.endswith("dt1e-3") else 2e-3)
+
+
 def with_study_keys(lines: str) -> str:
     """BASE with extra [study] keys."""
     return BASE.replace("realisations = 2\n", f"realisations = 2\n{lines}\n")

@@ -45,6 +45,7 @@ STUDIES = (
     "paper-steepness-20",
     "paper-dead-min-20",
     "paper-degrade-backbone-20",
+    "paper-periodic-2d-degrade-backbone",
     "paper-disk",
     "paper-periodic-1d",
     "paper-periodic-2d-dt1e-3",
