@@ -15,6 +15,7 @@ from turnover.cli import main
 from turnover.study import realisation_seed
 
 STUDIES = Path(__file__).resolve().parent.parent / "python" / "turnover" / "data" / "studies"
+VALIDATION = Path(__file__).resolve().parent.parent / "validation" / "studies"
 PAPER_E = [-20.0, -10.0, -5.0, -2.0, 0.0, 2.0, 5.0, 10.0, 20.0]
 
 BASE = """\
@@ -39,20 +40,18 @@ def study(text: str = BASE, **kwargs) -> Study:
     return Study.from_toml_text(text, source="s.toml", **kwargs)
 
 
-VALIDATION = Path(__file__).resolve().parent.parent / "validation" / "studies"
-
-
 @pytest.mark.parametrize("path", sorted(VALIDATION.glob("*.toml")), ids=lambda p: p.stem)
 def test_the_validation_studies_load_with_distinct_seeds(path):
     """Every committed validation study parses and resolves (a typo would otherwise show only
     when its sweep starts), and no two of its runs share a seed."""
-    study = Study.from_toml(path)
-    seeds = [r.seed for r in study.realisations()]
+    committed = Study.from_toml(path)
+    seeds = [r.seed for r in committed.realisations()]
     assert len(seeds) == len(set(seeds)) > 0
     if path.stem.startswith("paper-"):  # docs/validation.md, At the paper's scale
-        cfg = study.points[0].config
-        assert (cfg.run["equilibration_time"], cfg.run["final_time"]) == (1000.0, 5000.0)
-        assert cfg.dt == (1e-3 if path.stem.endswith("dt1e-3") else 2e-3)
+        for point in committed.points:
+            cfg = point.config
+            assert (cfg.run["equilibration_time"], cfg.run["final_time"]) == (1000.0, 5000.0)
+            assert cfg.dt == (1e-3 if path.stem.endswith("dt1e-3") else 2e-3)
 
 
 def with_study_keys(lines: str) -> str:
