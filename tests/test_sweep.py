@@ -679,6 +679,9 @@ def test_sigterm_to_the_driver_checkpoints_the_running_runs_and_exits_143(kill_t
     status = _status(out / "runs" / running["run"])
     assert status["state"] == "interrupted"
     assert status["stopped_by"] == "stop_when"
+    # the tasks still queued at the stop log no attempt: they never started
+    logged = {run_id for run_id, records in attempts_of(out).items() if records}
+    assert logged == {k for k, s in states.items() if s != "pending"}, attempts_of(out)
     result = sweep(kill_toml, out, resume=True, scheduler="synchronous", progress=False)
     assert result.failed == {}
     assert result.finished == 6

@@ -213,7 +213,10 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
     lock = FileLock(root / attempts)
     waited = lock.acquire(on_wait=lambda owner: _event({"run": run_id, "event": "waiting"}))
     began = time.perf_counter()
+    stop_file = root / STOP_FILE
     try:
+        if stop_file.exists():  # the driver is stopping: start nothing, log no attempt
+            return {"state": "not started", "error": "the sweep is stopping"}
         before = try_read_status(path)
         state_before = None if before is None else before.get("state")
         attempt = {
@@ -225,7 +228,6 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
         }
         lock.log({"event": "start", "time": now(), **attempt})
         _event({"run": run_id, "event": "start"})
-        stop_file = root / STOP_FILE
         told = -math.inf
 
         def tell_progress(t: float, cells: int) -> None:
@@ -235,10 +237,6 @@ def run_task(out: str, run_id: str, run_dir: str, attempts: str, config: str, se
                 _event({"run": run_id, "event": "progress", "time": t, "nodes": 2 * cells})
 
         try:
-            if stop_file.exists():  # the driver is stopping: start nothing
-                result = {"state": "not started", "error": "the sweep is stopping"}
-                lock.log({"event": "end", "time": now(), **result})
-                return result
             cfg = Config.from_toml_text(config, source=f"{run_id} config")
             final_time = float(cfg.run["final_time"])
             run(
