@@ -11,10 +11,14 @@ import random
 import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import threading
 import time
+import urllib.error
+import urllib.request
+import warnings
 from pathlib import Path
 
 import dask.array
@@ -147,6 +151,30 @@ def assert_same_runs(a: Path, b: Path, study: Study) -> None:
 
 def test_a_local_cluster_gives_the_same_runs_as_sequential(sequential, local_cluster, tiny_toml):
     assert_same_runs(sequential, local_cluster, Study.from_toml(tiny_toml))
+
+
+def test_a_local_cluster_takes_a_free_http_port_beside_one_on_8787(tiny_toml, tmp_path):
+    """A sweep's local cluster binds its scheduler's HTTP server to a free port, with no dashboard
+    and no warning, also while another process holds Dask's default port 8787."""
+    from turnover.sweep import _connect
+
+    with contextlib.ExitStack() as stack:
+        blocker = stack.enter_context(socket.socket(socket.AF_INET, socket.SOCK_STREAM))
+        with contextlib.suppress(OSError):  # taken already: then something else holds it
+            blocker.bind(("", 8787))
+            blocker.listen()
+        stack.enter_context(warnings.catch_warnings())
+        warnings.simplefilter("error")
+        client, owned = _connect(None, 1)
+        for thing in reversed(owned):
+            stack.callback(thing.close)
+        port = owned[1].scheduler.http_server.port
+        assert port not in (0, 8787)
+        base = f"http://127.0.0.1:{port}"
+        assert urllib.request.urlopen(f"{base}/health", timeout=10).read() == b"ok"
+        with pytest.raises(urllib.error.HTTPError, match="404"):
+            urllib.request.urlopen(f"{base}/status", timeout=10)  # the dashboard's page
+        assert client.submit(sum, [1, 2]).result() == 3
 
 
 def test_a_realisation_recomputed_alone_is_the_same(sequential, tiny_toml, tmp_path):

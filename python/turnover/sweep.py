@@ -43,7 +43,6 @@ import socket
 import sys
 import threading
 import time
-import warnings
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any
@@ -656,20 +655,6 @@ def _run_on_dask(
                 thing.close()
 
 
-#: The Dask dashboard's default port, used when it is free.
-DASHBOARD_PORT = 8787
-
-
-def _port_free(port: int) -> bool:
-    """Whether a TCP port can be bound on all interfaces now (the dashboard's default)."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        try:
-            probe.bind(("", port))
-        except OSError:
-            return False
-    return True
-
-
 def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
     """A Client for the cluster that `scheduler` names, and the objects to close after."""
     import dask
@@ -677,20 +662,16 @@ def _connect(scheduler: Any, workers: int | None) -> tuple[Any, list[Any]]:
 
     if scheduler is None:
         n = workers or os.cpu_count() or 1
-        # a second cluster on the machine (another sweep, a test) finds the dashboard's default
-        # port taken; distributed's own fallback then leaks a socket, so ask for any free port
-        with (
-            dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES}),
-            warnings.catch_warnings(),
-        ):
-            warnings.filterwarnings(
-                "ignore", message="Port .* is already in use", category=UserWarning
-            )
+        # the scheduler's HTTP server binds even without a dashboard: on its default port 8787 a
+        # second cluster on the machine (another sweep, a test) makes distributed's fallback
+        # leak a socket, so it takes any free port; the dashboard (it needs bokeh) stays off
+        with dask.config.set({"distributed.scheduler.allowed-failures": ALLOWED_FAILURES}):
             cluster = LocalCluster(
                 n_workers=n,
                 threads_per_worker=1,
                 processes=True,
-                dashboard_address=None if _port_free(DASHBOARD_PORT) else ":0",
+                dashboard_address=":0",
+                scheduler_kwargs={"dashboard": False},
                 silence_logs=logging.ERROR,
             )
         client = Client(cluster)
