@@ -171,9 +171,10 @@ def test_a_local_cluster_takes_a_free_http_port_beside_one_on_8787(tiny_toml, tm
         port = owned[1].scheduler.http_server.port
         assert port not in (0, 8787)
         base = f"http://127.0.0.1:{port}"
-        assert urllib.request.urlopen(f"{base}/health", timeout=10).read() == b"ok"
+        direct = urllib.request.build_opener(urllib.request.ProxyHandler({}))  # no proxy from env
+        assert direct.open(f"{base}/health", timeout=10).read() == b"ok"
         with pytest.raises(urllib.error.HTTPError, match="404"):
-            urllib.request.urlopen(f"{base}/status", timeout=10)  # the dashboard's page
+            direct.open(f"{base}/status", timeout=10)  # the dashboard's page
         assert client.submit(sum, [1, 2]).result() == 3
 
 
