@@ -1,6 +1,6 @@
 """The paper-scale validation (issue 18) from its study directories, validation/data/paper-*:
-progress and compute, N_H / N^t over time per pair with z against the neutral drift, the disk's
-wall and bulk fitness, and the figures.
+progress and compute, the homeostatic density and pressure per E, N_H / N^t over time per pair
+with z against the neutral drift, the disk's wall and bulk fitness, and the figures.
 
     python validation/paper_scale.py > validation/results-paper-scale.md
 
@@ -30,7 +30,7 @@ import numpy as np
 import xarray as xr
 
 from turnover import Study, StudyError, load_study
-from turnover.analysis import region_fitness_series
+from turnover.analysis import homeostasis_table, region_fitness_series
 from turnover.analysis.competition import competing_share
 from turnover.io.study_dir import read_attempts, read_index, try_read_status
 
@@ -134,10 +134,10 @@ def domain_key(ds: xr.Dataset, point: int) -> str:
     return ", ".join(f"{a} = {ds[a].values[point]}" for a in axes) or "-"
 
 
-def fmt(mean: float, err: float) -> str:
+def fmt(mean: float, err: float, digits: int = 3) -> str:
     if not np.isfinite(mean):
         return "-"
-    return f"{mean:.3f} ± {err:.3f}" if np.isfinite(err) else f"{mean:.3f}"
+    return f"{mean:.{digits}f} ± {err:.{digits}f}" if np.isfinite(err) else f"{mean:.{digits}f}"
 
 
 def progress(name: str, out: Path) -> None:
@@ -224,6 +224,41 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
                 f"{', '.join(f'{t:g}' for t in TIMES)}: {at}\n"
             )
     return series
+
+
+def homeostasis(name: str, out: Path) -> None:
+    """rho_h, P_h and the alive fraction per E from the finished homeostasis runs, against the
+    theory rho~_t / (1 + k_d / k_deg(E)) with one rho~_t (the mean over E) and Little's law
+    (docs/validation.md, claims 1 and 2)."""
+    try:
+        ds = load_study(out, "homeostasis", incomplete=True)
+        table = homeostasis_table(ds)
+    except (StudyError, ValueError):  # no homeostasis runs, or none finished yet
+        return
+    rho_t = float(table["rho_t"].mean())
+    theory = rho_t * table["alive_fraction_theory"]
+    z = (table["alive_fraction"] - table["alive_fraction_theory"]) / table["alive_fraction_err"]
+    print(f"### {name}: homeostasis\n")
+    print(
+        "Averages after each run's plateau (block errors; the standard error over "
+        f"realisations where there are two). One rho~_t for all E: {rho_t:.4g}.\n"
+    )
+    print(
+        "| E | n | rho_h | theory rho~_t/(1+k_d/k_deg) | alive fraction | Little's law | z | "
+        "P_h (backbone) | virial pressure |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for i, e in enumerate(table["E"].values):
+        row = table.isel(E=i)
+        print(
+            f"| {e:g} | {int(row['realisations'])} | "
+            f"{fmt(float(row['rho_h']), float(row['rho_h_err']), 4)} | {float(theory[i]):.4f} | "
+            f"{fmt(float(row['alive_fraction']), float(row['alive_fraction_err']), 4)} | "
+            f"{float(row['alive_fraction_theory']):.4f} | {float(z[i]):+.1f} | "
+            f"{fmt(float(row['P_h']), float(row['P_h_err']), 4)} | "
+            f"{fmt(float(row['virial_pressure']), float(row['virial_pressure_err']), 4)} |"
+        )
+    print()
 
 
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
@@ -421,6 +456,9 @@ def main() -> None:
             continue
         progress(name, out)
         present.append(name)
+    print("## Homeostasis\n")
+    for name in present:
+        homeostasis(name, DATA / name)
     print("## Fitness over time\n")
     results = {}
     for name in present:
