@@ -230,10 +230,13 @@ def homeostasis(name: str, out: Path) -> None:
     """rho_h, P_h and the alive fraction per E from the finished homeostasis runs, against the
     theory rho~_t / (1 + k_d / k_deg(E)) with one rho~_t (the mean over E) and Little's law
     (docs/validation.md, claims 1 and 2)."""
+    if "homeostasis" not in committed_study(name).kinds():
+        return
     try:
         ds = load_study(out, "homeostasis", incomplete=True)
         table = homeostasis_table(ds)
-    except (StudyError, ValueError):  # no homeostasis runs, or none finished yet
+    except (StudyError, ValueError):  # none finished yet
+        print(f"### {name}: homeostasis\n\nNo finished homeostasis run yet.\n")
         return
     rho_t = float(table["rho_t"].mean())
     theory = rho_t * table["alive_fraction_theory"]
