@@ -153,7 +153,7 @@ def test_a_local_cluster_gives_the_same_runs_as_sequential(sequential, local_clu
     assert_same_runs(sequential, local_cluster, Study.from_toml(tiny_toml))
 
 
-def test_a_local_cluster_takes_a_free_http_port_beside_one_on_8787(tiny_toml, tmp_path):
+def test_a_local_cluster_takes_a_free_http_port_beside_one_on_8787():
     """A sweep's local cluster binds its scheduler's HTTP server to a free port, with no dashboard
     and no warning, also while another process holds Dask's default port 8787."""
     from turnover.sweep import _connect
