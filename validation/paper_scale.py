@@ -28,9 +28,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 import xarray as xr
+from report import homeostasis_rows  # validation/report.py: one table printer for both reports
 
 from turnover import Study, StudyError, load_study
-from turnover.analysis import homeostasis_table, region_fitness_series
+from turnover.analysis import homeostasis_table, region_fitness_series, regional_columns
 from turnover.analysis.competition import competing_share
 from turnover.io.study_dir import read_attempts, read_index, try_read_status
 
@@ -134,10 +135,10 @@ def domain_key(ds: xr.Dataset, point: int) -> str:
     return ", ".join(f"{a} = {ds[a].values[point]}" for a in axes) or "-"
 
 
-def fmt(mean: float, err: float, digits: int = 3) -> str:
+def fmt(mean: float, err: float) -> str:
     if not np.isfinite(mean):
         return "-"
-    return f"{mean:.{digits}f} ± {err:.{digits}f}" if np.isfinite(err) else f"{mean:.{digits}f}"
+    return f"{mean:.3f} ± {err:.3f}" if np.isfinite(err) else f"{mean:.3f}"
 
 
 def progress(name: str, out: Path) -> None:
@@ -238,30 +239,12 @@ def homeostasis(name: str, out: Path) -> None:
     except (StudyError, ValueError):  # none finished yet
         print(f"### {name}: homeostasis\n\nNo finished homeostasis run yet.\n")
         return
-    rho_t = float(table["rho_t"].mean())
-    theory = rho_t * table["alive_fraction_theory"]
-    z = (table["alive_fraction"] - table["alive_fraction_theory"]) / table["alive_fraction_err"]
     print(f"### {name}: homeostasis\n")
     print(
         "Averages after each run's plateau (block errors; the standard error over "
-        f"realisations where there are two). One rho~_t for all E: {rho_t:.4g}.\n"
+        "realisations where there are two).\n"
     )
-    print(
-        "| E | n | rho_h | theory rho~_t/(1+k_d/k_deg) | alive fraction | Little's law | z | "
-        "P_h (backbone) | virial pressure |"
-    )
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
-    for i, e in enumerate(table["E"].values):
-        row = table.isel(E=i)
-        print(
-            f"| {e:g} | {int(row['realisations'])} | "
-            f"{fmt(float(row['rho_h']), float(row['rho_h_err']), 4)} | {float(theory[i]):.4f} | "
-            f"{fmt(float(row['alive_fraction']), float(row['alive_fraction_err']), 4)} | "
-            f"{float(row['alive_fraction_theory']):.4f} | {float(z[i]):+.1f} | "
-            f"{fmt(float(row['P_h']), float(row['P_h_err']), 4)} | "
-            f"{fmt(float(row['virial_pressure']), float(row['virial_pressure_err']), 4)} |"
-        )
-    print()
+    homeostasis_rows(regional_columns(table)[0].to_dataframe().reset_index())
 
 
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:

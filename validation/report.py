@@ -34,33 +34,44 @@ def fmt(value: float, err: float) -> str:
     return f"{value:.4g} ± {err:.2g}" if np.isfinite(err) else f"{value:.4g}"
 
 
+def homeostasis_rows(h: pd.DataFrame) -> pd.Series:
+    """Print the homeostasis table of one domain (one row per E, the columns of
+    `turnover.analysis.homeostasis_table`) against the theory rho~_t / (1 + k_d / k_deg(E)) with
+    one rho~_t for all E, and return Little's-law z per E."""
+    h = h.reset_index(drop=True)
+    rho_t = h["rho_t"].mean()
+    theory = rho_t * h["alive_fraction_theory"]
+    z_alive = (h["alive_fraction"] - h["alive_fraction_theory"]) / h["alive_fraction_err"]
+    print(f"one rho~_t for all E (mean interacting density): {rho_t:.4g}\n")
+    print(
+        "| E | n | rho_h | theory rho~_t/(1+k_d/k_deg) | alive fraction | Little's law | z | "
+        "P_h (backbone) | virial pressure |"
+    )
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+    for i, row in h.iterrows():
+        print(
+            f"| {row['E']:g} | {int(row['realisations'])} | "
+            f"{fmt(row['rho_h'], row['rho_h_err'])} | {theory[i]:.4g} | "
+            f"{fmt(row['alive_fraction'], row['alive_fraction_err'])} | "
+            f"{row['alive_fraction_theory']:.4f} | {z_alive[i]:+.1f} | "
+            f"{fmt(row['P_h'], row['P_h_err'])} | "
+            f"{fmt(row['virial_pressure'], row['virial_pressure_err'])} |"
+        )
+    print()
+    return z_alive
+
+
 def homeostasis(figures: Path) -> None:
     print("## Claims 1 and 2: homeostatic density and pressure\n")
     tables = {g: load(figures, f"homeostasis-{g}.csv") for g in GEOMETRIES}
     for g, h in tables.items():
         if h is None:
             continue
-        rho_t = h["rho_t"].mean()
-        theory = rho_t * h["alive_fraction_theory"]
-        z_alive = (h["alive_fraction"] - h["alive_fraction_theory"]) / h["alive_fraction_err"]
         print(f"### {g}\n")
-        print(f"one rho~_t for all E (mean interacting density): {rho_t:.4g}\n")
-        print(
-            "| E | rho_h | theory rho~_t/(1+k_d/k_deg) | alive fraction | Little's law | z | "
-            "P_h (backbone) | virial pressure |"
-        )
-        print("| --- | --- | --- | --- | --- | --- | --- | --- |")
-        for i, row in h.iterrows():
-            print(
-                f"| {row['E']:g} | {fmt(row['rho_h'], row['rho_h_err'])} | {theory[i]:.4g} | "
-                f"{fmt(row['alive_fraction'], row['alive_fraction_err'])} | "
-                f"{row['alive_fraction_theory']:.4f} | {z_alive[i]:+.1f} | "
-                f"{fmt(row['P_h'], row['P_h_err'])} | "
-                f"{fmt(row['virial_pressure'], row['virial_pressure_err'])} |"
-            )
+        z_alive = homeostasis_rows(h)
         e = h["E"].to_numpy()
         print(
-            f"\nSpearman rank correlation with E: rho_h {spearman(e, h['rho_h'].to_numpy()):+.2f}; "
+            f"Spearman rank correlation with E: rho_h {spearman(e, h['rho_h'].to_numpy()):+.2f}; "
             f"alive fraction {spearman(e, h['alive_fraction'].to_numpy()):+.2f}. "
             f"Little's law: {int((np.abs(z_alive) <= 2).sum())} of {len(h)} E within 2 standard "
             f"errors, max |z| = {np.abs(z_alive).max():.1f}. "
