@@ -27,13 +27,16 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
+import pandas as pd
 import xarray as xr
 from report import homeostasis_rows  # validation/report.py: one table printer for both reports
 
 from turnover import Study, StudyError, load_study
 from turnover.analysis import homeostasis_table, region_fitness_series, regional_columns
 from turnover.analysis.competition import competing_share
+from turnover.analysis.homeostasis import stored_config
 from turnover.io.study_dir import read_attempts, read_index, try_read_status
+from turnover.plot_analysis import draw_homeostasis
 
 ROOT = Path(__file__).resolve().parent
 DATA = ROOT / "data"
@@ -244,7 +247,65 @@ def homeostasis(name: str, out: Path) -> None:
         "Averages after each run's plateau (block errors; the standard error over "
         "realisations where there are two).\n"
     )
-    homeostasis_rows(regional_columns(table)[0].to_dataframe().reset_index())
+    whole = regional_columns(table)[0].to_dataframe().reset_index()
+    homeostasis_rows(whole)
+    geometry = committed_study(name).points[0].config.geometry
+    path = plot_homeostasis(name, whole, stored_config(table), geometry)
+    print(f"Figure: `{path.relative_to(ROOT.parent)}`.\n")
+
+
+def plot_homeostasis(name: str, h: pd.DataFrame, config, geometry: dict) -> Path:
+    """rho_h(E) with the theory curve (one rho~_t) and P_h(E), beside the reduced-scale study's
+    values of the same geometry (validation/figures, `turnover figures`) where they exist."""
+    reduced = ROOT / "figures" / f"homeostasis-{geometry['kind']}.csv"
+    small = pd.read_csv(reduced) if reduced.exists() else None
+    size = (
+        " x ".join(f"{x:g}" for x in geometry["size"])
+        if "size" in geometry
+        else f"R = {geometry['radius']:g}"
+        if "radius" in geometry
+        else f"L = {geometry['length']:g}"
+    )
+    unit = "length" if geometry["kind"] == "periodic-1d" else "area"
+    fig, (left, right) = plt.subplots(1, 2, figsize=(9.0, 3.6))
+    draw_homeostasis(
+        left,
+        h["E"],
+        h["rho_h"],
+        h["rho_h_err"],
+        float(h["rho_t"].mean()),
+        ylabel=f"rho_h (alive cells per {unit})",
+        label=f"{name} ({size})",
+        config=config,
+    )
+    right.errorbar(
+        h["E"], h["P_h"], yerr=h["P_h_err"], fmt="o-", capsize=3, label=f"{name} ({size})"
+    )
+    if small is not None:
+        label = f"reduced scale ({reduced.stem.removeprefix('homeostasis-')})"
+        for ax, key in ((left, "rho_h"), (right, "P_h")):
+            ax.errorbar(
+                small["E"],
+                small[key],
+                yerr=small[f"{key}_err"],
+                fmt="s",
+                mfc="none",
+                color="0.45",
+                capsize=2,
+                label=label,
+            )
+    right.set_xlabel("degradation factor E")
+    right.set_ylabel("P_h = <F_int> (force)")
+    for ax in (left, right):
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=7, loc="best")
+    fig.suptitle(f"{name}: homeostatic density and pressure", fontsize=10)
+    fig.tight_layout()
+    FIGURES.mkdir(exist_ok=True)
+    path = FIGURES / f"{name}-homeostasis.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
 
 
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
