@@ -254,6 +254,18 @@ def homeostasis(name: str, out: Path) -> None:
     print(f"Figure: `{path.relative_to(ROOT.parent)}`.\n")
 
 
+def save(fig: plt.Figure, stem: str, title: str | None = None) -> Path:
+    """Write `fig` to FIGURES/<stem>.png (with its title, if given) and close it."""
+    if title is not None:
+        fig.suptitle(title, fontsize=10)
+    fig.tight_layout()
+    FIGURES.mkdir(exist_ok=True)
+    path = FIGURES / f"{stem}.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    return path
+
+
 def plot_homeostasis(name: str, h: pd.DataFrame, config, geometry: dict) -> Path:
     """rho_h(E) with the theory curve (one rho~_t) and P_h(E), beside the reduced-scale study's
     values of the same geometry (validation/figures, `turnover figures`) where they exist."""
@@ -299,13 +311,7 @@ def plot_homeostasis(name: str, h: pd.DataFrame, config, geometry: dict) -> Path
     for ax in (left, right):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=7, loc="best")
-    fig.suptitle(f"{name}: homeostatic density and pressure", fontsize=10)
-    fig.tight_layout()
-    FIGURES.mkdir(exist_ok=True)
-    path = FIGURES / f"{name}-homeostasis.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
+    return save(fig, f"{name}-homeostasis", f"{name}: homeostatic density and pressure")
 
 
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
@@ -339,13 +345,7 @@ def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Pat
         ax.set_title(d if d != "-" else name, fontsize=9)
         ax.legend(fontsize=7, loc="best")
     axes[0][0].set_ylabel("N_H / N^t (mean ± s.e.; thin: each run)")
-    fig.suptitle(f"{name}: fitness of H over time", fontsize=10)
-    fig.tight_layout()
-    FIGURES.mkdir(exist_ok=True)
-    path = FIGURES / f"{name}-fitness.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
-    return path
+    return save(fig, f"{name}-fitness", f"{name}: fitness of H over time")
 
 
 def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
@@ -386,12 +386,8 @@ def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
         ax.set_xlabel("t")
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel("local N_H / N^t")
-    fig.tight_layout()
-    path = FIGURES / f"{name}-regions.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
     print()
-    return path
+    return save(fig, f"{name}-regions")
 
 
 def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Path | None:
@@ -476,14 +472,8 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
     final.set_title("t = 5000 (72 generations)", fontsize=9)
     final.set_ylim(0.2, 0.85)
     final.legend(fontsize=6, loc="upper right")
-    fig.suptitle("E = 2 vs -20 and 0 vs 0 against the box size", fontsize=10)
-    fig.tight_layout()
-    FIGURES.mkdir(exist_ok=True)
-    path = FIGURES / "box-size-fitness.png"
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
     print()
-    return path
+    return save(fig, "box-size-fitness", "E = 2 vs -20 and 0 vs 0 against the box size")
 
 
 def main() -> None:
