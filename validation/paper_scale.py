@@ -53,6 +53,7 @@ STUDIES = (
     "paper-disk",
     "paper-periodic-1d",
     "paper-periodic-2d-dt1e-3",
+    "paper-w1-20",
 )
 TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
 #: The pairs whose outcome is measured against the box size, and the studies that hold them.
