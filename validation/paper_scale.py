@@ -41,7 +41,8 @@ from turnover.plot_analysis import draw_homeostasis
 ROOT = Path(__file__).resolve().parent
 DATA = ROOT / "data"
 FIGURES = ROOT / "figures-paper-scale"
-#: The studies, in the issue's order of priority.
+#: The studies, in the issue's order of priority (with decision 0018's 20 x 20 checks), then
+#: paper-w1-20, beyond the issue's list.
 STUDIES = (
     "paper-periodic-2d",
     "paper-periodic-2d-steepness",
