@@ -473,8 +473,9 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
     final.set_xlabel("box side")
     final.set_title("t = 5000 (72 generations)", fontsize=9)
     final.set_ylim(0.2, 0.85)
-    entries = dict(zip(*reversed(final.get_legend_handles_labels()), strict=True))  # one per study
-    final.legend(entries.values(), entries.keys(), fontsize=6, loc="lower right")
+    handles, labels = final.get_legend_handles_labels()
+    unique = dict(zip(labels, handles, strict=True))  # each study labels its marker once per box
+    final.legend(unique.values(), unique.keys(), fontsize=6, loc="lower right")
     print()
     return save(fig, "box-size-fitness", "E = 2 vs -20 and 0 vs 0 against the box size")
 
