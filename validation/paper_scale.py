@@ -32,7 +32,12 @@ import xarray as xr
 from report import homeostasis_rows  # validation/report.py: one table printer for both reports
 
 from turnover import Study, StudyError, load_study
-from turnover.analysis import homeostasis_table, region_fitness_series, regional_columns
+from turnover.analysis import (
+    ensemble,
+    homeostasis_table,
+    region_fitness_series,
+    regional_columns,
+)
 from turnover.analysis.competition import competing_share
 from turnover.analysis.homeostasis import stored_config
 from turnover.io.study_dir import read_attempts, read_index, try_read_status
@@ -355,6 +360,7 @@ def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
         return None
     finished = ds.where(ds["finished"])
     regions = region_fitness_series(finished).load()
+    shares = competing_share(finished, "region_").sel(clone="H", drop=True).load()
     print(f"### {name}: wall and bulk fitness of H (Fig. 4a)\n")
     print("| pair | region | " + " | ".join(f"t = {t:g}" for t in TIMES) + " |")
     print("| --- | --- | " + " | ".join("---" for _ in TIMES) + " |")
@@ -383,13 +389,30 @@ def disk_regions(name: str, ds: xr.Dataset) -> Path | None:
                 alpha=0.25,
                 lw=0,
             )
+        if {"wall", "bulk"} <= set(regions["region"].values):
+            print(wall_minus_bulk_row(label, shares.isel(point=p)))
         ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
         ax.set_title(f"{label} (n = {int(regions['n'].isel(point=p).max())})", fontsize=9)
         ax.set_xlabel("t")
         ax.legend(fontsize=7)
     axes[0][0].set_ylabel("local N_H / N^t")
-    print()
+    print(
+        "\nwall - bulk: the two regions' difference per realisation, mean ± s.e. (paired); "
+        "the last cell adds in how many realisations the wall is above 1/2 at t = "
+        f"{TIMES[-1]:g}.\n"
+    )
     return save(fig, f"{name}-regions")
+
+
+def wall_minus_bulk_row(label: str, shares: xr.DataArray) -> str:
+    """Table row of the paired wall - bulk share of H over TIMES, with the wall's count > 1/2."""
+    at = shares.sel(time=list(TIMES), method="nearest")
+    diff = ensemble(at.sel(region="wall") - at.sel(region="bulk"))
+    cells = [fmt(float(m), float(e)) for m, e in zip(diff["mean"], diff["err"], strict=True)]
+    final = at.sel(region="wall").isel(time=-1).values
+    final = final[~np.isnan(final)]
+    cells[-1] += f"; wall > 1/2 in {int((final > 0.5).sum())} of {final.size}"
+    return f"| {label} | wall - bulk | " + " | ".join(cells) + " |"
 
 
 def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Path | None:
