@@ -190,10 +190,15 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         spread[d] = (s0, int(count.max()))
     print(
         f"### {name}: N_H / N^t\n\nMean ± s.e. over the finished realisations; z at t = 5000 "
-        "against the neutral drift of the same domain.\n"
+        "against the neutral drift of the same domain; the last column counts the realisations "
+        "above 1/2 at t = 5000, with the range of their final values.\n"
     )
-    print("| pair | domain | n | " + " | ".join(f"t = {t:g}" for t in TIMES) + " | z at 5000 |")
-    print("| --- | --- | --- | " + " | ".join("---" for _ in TIMES) + " | --- |")
+    print(
+        "| pair | domain | n | "
+        + " | ".join(f"t = {t:g}" for t in TIMES)
+        + " | z at 5000 | above 1/2 at 5000 |"
+    )
+    print("| --- | --- | --- | " + " | ".join("---" for _ in TIMES) + " | --- | --- |")
     series = {}
     for p in range(ds.sizes["point"]):
         fp = f.isel(point=p)
@@ -221,10 +226,17 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         z_text = f"{z_final:+.1f} (s0 of {runs})" if np.isfinite(z_final) else "-"
         if neutral[p]:
             z_text = "neutral"
+        final = fp.sel(time=TIMES[-1], method="nearest").values
+        final = final[np.isfinite(final)]
+        above = (
+            f"{int((final > 0.5).sum())} of {final.size} ({final.min():.2f} to {final.max():.2f})"
+            if final.size
+            else "-"
+        )
         print(
             f"| {pair_of(label)} | {domains[p]} | {n_final} | "
             + " | ".join(cells)
-            + f" | {z_text} |"
+            + f" | {z_text} | {above} |"
         )
     print()
     for d, (s0, n0) in sorted(spread.items()):
