@@ -181,13 +181,9 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
     spread = {}
     for d in set(domains):
         rows = [p for p in range(ds.sizes["point"]) if domains[p] == d and neutral[p]]
-        dev = (f.isel(point=rows) - 0.5) ** 2 if rows else None
-        if dev is None:
-            # No neutral pair in this domain (the time-step check): z is left blank. The
-            # realisation's own coordinates (its seed) are dropped so they cannot clash.
-            blank = xr.full_like(f.isel(point=0, realisation=0), np.nan)
-            spread[d] = (blank.reset_coords(drop=True), 0)
-            continue
+        # A domain without a neutral pair (the time-step check) selects no rows: its count is
+        # 0 and its s0 NaN, so z is left blank.
+        dev = (f.isel(point=rows) - 0.5) ** 2
         count = dev.notnull().sum(("point", "realisation"))
         s0 = np.sqrt(dev.sum(("point", "realisation")) / count.where(count > 0))
         spread[d] = (s0, int(count.max()))
