@@ -202,6 +202,8 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
     for p in range(ds.sizes["point"]):
         fp = f.isel(point=p)
         n = fp.notnull().sum("realisation")
+        if int(n.max()) == 0:  # started, none finished: the progress table counts it
+            continue
         mean = fp.mean("realisation")
         err = fp.std("realisation", ddof=1) / np.sqrt(n.where(n >= 2))
         s0, n0 = spread[domains[p]]
@@ -333,20 +335,19 @@ def plot_homeostasis(name: str, h: pd.DataFrame, config, geometry: dict) -> Path
 
 
 def plot_series(name: str, series: dict[str, xr.Dataset], ds: xr.Dataset) -> Path:
-    domains = sorted({domain_key(ds, p) for p in range(ds.sizes["point"])})
+    shown = [p for p in range(ds.sizes["point"]) if str(ds["point"].values[p]) in series]
+    domains = sorted({domain_key(ds, p) for p in shown})
     fig, axes = plt.subplots(
         1, len(domains), figsize=(max(5.5, 4.2 * len(domains)), 3.6), sharey=True, squeeze=False
     )
     for ax, d in zip(axes[0], domains, strict=True):
-        for p in range(ds.sizes["point"]):
+        for p in shown:
             if domain_key(ds, p) != d:
                 continue
             label = str(ds["point"].values[p])
             s = series[label]
             t = s["mean"]["time"].values
             n_final = int(s["n"].max())
-            if n_final == 0:
-                continue
             line = ax.plot(t, s["mean"], lw=1.2, label=f"{pair_of(label)} (n = {n_final})")[0]
             ax.fill_between(
                 t,
@@ -437,7 +438,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
         series, ds = results[name]
         for label, s in series.items():
             pair = pair_of(label)
-            if pair not in BOX_PAIRS or int(s["n"].max()) == 0:
+            if pair not in BOX_PAIRS:
                 continue
             side = round(math.sqrt(float(ds["measure"].sel(point=label))), 1)
             panels.setdefault(side, []).append((pair, name, s))
