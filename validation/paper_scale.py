@@ -172,8 +172,9 @@ def progress(name: str, out: Path) -> None:
 
 
 def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
-    """The time-course table of every pair, and per domain the neutral spread; returns the
-    series per point label (mean, err, n, and s0 of its domain) for the figures."""
+    """The time-course table of every pair with a finished run, and per domain the neutral
+    spread; returns the series per point label (mean, err, n, and s0 of its domain) for the
+    figures."""
     f = competing_share(ds).sel(clone="H", drop=True)
     f = f.where(ds["finished"]).load()
     neutral = ds["E_H"].values == ds["E_L"].values
