@@ -187,7 +187,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
         dev = (f.isel(point=rows) - 0.5) ** 2
         count = dev.notnull().sum(("point", "realisation"))
         s0 = np.sqrt(dev.sum(("point", "realisation")) / count.where(count > 0))
-        spread[d] = (s0, int(count.max()))
+        spread[d] = (s0, count)
     print(
         f"### {name}: N_H / N^t\n\nMean ± s.e. over the finished realisations; z at t = 5000 "
         "against the neutral drift of the same domain; the last column counts the realisations "
@@ -207,7 +207,8 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
             continue
         mean = fp.mean("realisation")
         err = fp.std("realisation", ddof=1) / np.sqrt(n.where(n >= 2))
-        s0, n0 = spread[domains[p]]
+        s0, neutral_count = spread[domains[p]]
+        n0 = int(neutral_count.max())
         z = (mean - 0.5) / (s0 / np.sqrt(n.where(n > 0)))
         label = str(ds["point"].values[p])
         series[label] = xr.Dataset(
@@ -216,6 +217,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
                 "err": err,
                 "n": n,
                 "s0": s0,
+                "neutral_count": neutral_count,
                 "z": z,
                 "runs": fp.dropna("realisation", how="all"),
             }
@@ -241,7 +243,8 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
             + f" | {z_text} | {above} |"
         )
     print()
-    for d, (s0, n0) in sorted(spread.items()):
+    for d, (s0, count) in sorted(spread.items()):
+        n0 = int(count.max())
         if n0:
             at = ", ".join(f"{float(s0.sel(time=t, method='nearest')):.3f}" for t in TIMES)
             print(
@@ -428,10 +431,32 @@ def wall_minus_bulk_row(label: str, shares: xr.DataArray) -> str:
     return f"| {label} | wall - bulk | " + " | ".join(cells) + " |"
 
 
+def pooled(entries: list[xr.Dataset], times: list[float]) -> dict[str, np.ndarray]:
+    """One ensemble from independent ensembles of the same pair and configuration: their
+    realisations together, and s0 from all their neutral runs (each ensemble's s0^2 weighted by
+    its neutral run count), at `times`."""
+    at = [s.sel(time=times, method="nearest") for s in entries]
+    runs = np.concatenate([a["runs"].transpose("realisation", "time").values for a in at])
+    n = np.isfinite(runs).sum(axis=0)
+    mean = np.nanmean(runs, axis=0)
+    err = np.nanstd(runs, axis=0, ddof=1) / np.sqrt(n)
+    count = sum(a["neutral_count"].values for a in at)
+    s0 = np.sqrt(sum(a["neutral_count"].values * a["s0"].values ** 2 for a in at) / count)
+    return {
+        "n": n,
+        "mean": mean,
+        "err": err,
+        "s0": s0,
+        "neutral_count": count,
+        "z": (mean - 0.5) / (s0 / np.sqrt(n)),
+    }
+
+
 def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Path | None:
     """E = 2 vs -20 and 0 vs 0 against the box side: the legs of paper-box-size and the 50 x 50
     runs of paper-periodic-2d (its own seed: an independent sample), as time courses side by
-    side and the fitness at t = 5000 against the side."""
+    side and the fitness at t = 5000 against the side; where two studies hold the same pair
+    and box (the 50 x 50 repetition), a pooled row and marker too."""
     panels: dict[float, list[tuple[str, str, xr.Dataset]]] = {}
     for name in BOX_STUDIES:
         if name not in results:
@@ -456,6 +481,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
     styles = {"paper-box-size": "-", "paper-periodic-2d": "--"}
     final = axes[0][-1]
     for ax, side in zip(axes[0], sides, strict=False):
+        by_pair: dict[str, list[xr.Dataset]] = {}
         for pair, name, s in panels[side]:
             at = s.sel(time=[1000.0, 3000.0, 5000.0], method="nearest")
             n = int(at["n"][-1])
@@ -465,6 +491,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
                 fmt(float(m), float(e)) for m, e in zip(at["mean"], at["err"], strict=True)
             )
             print(f"| {side:g} x {side:g} | {pair} | {name} | {n} | {cells} | {z_text} |")
+            by_pair.setdefault(pair, []).append(s)
             t = s["time"].values
             ax.plot(
                 t,
@@ -479,7 +506,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
             )
             if pair == "H=2,L=-20" and n > 0:
                 final.errorbar(
-                    side,
+                    side - (0 if name == "paper-box-size" else 1.0),
                     float(at["mean"][-1]),
                     yerr=float(at["err"][-1]) if n > 1 else None,
                     fmt="o" if name == "paper-box-size" else "s",
@@ -490,13 +517,37 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
             if pair == "H=0,L=0" and n > 0:
                 s0 = float(s["s0"].sel(time=5000.0, method="nearest"))
                 final.errorbar(
-                    side + 0.6,
+                    side + (0.8 if name == "paper-box-size" else 1.6),
                     0.5,
                     yerr=s0,
                     fmt="_",
                     color=colors[pair],
                     capsize=3,
                     label=f"0 vs 0: 1/2 ± s0 (one run), {name}",
+                )
+        for pair, entries in by_pair.items():
+            if len(entries) < 2:
+                continue
+            pool = pooled(entries, [1000.0, 3000.0, 5000.0])
+            cells = " | ".join(
+                fmt(float(m), float(e)) for m, e in zip(pool["mean"], pool["err"], strict=True)
+            )
+            count = int(pool["neutral_count"][-1])
+            z_text = "neutral" if pair == "H=0,L=0" else f"{pool['z'][-1]:+.1f}"
+            z_text += f" (s0 = {pool['s0'][-1]:.3f} of {count} neutral runs)"
+            print(
+                f"| {side:g} x {side:g} | {pair} | pooled ({len(entries)} studies) | "
+                f"{int(pool['n'][-1])} | {cells} | {z_text} |"
+            )
+            if pair == "H=2,L=-20":
+                final.errorbar(
+                    side - 2.0,
+                    pool["mean"][-1],
+                    yerr=pool["err"][-1],
+                    fmt="D",
+                    color="k",
+                    capsize=3,
+                    label="2 vs -20, pooled",
                 )
         ax.axhline(0.5, color="0.5", lw=0.6, ls=":")
         ax.set_title(f"{side:g} x {side:g}", fontsize=9)
@@ -511,7 +562,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
     final.set_ylim(0.2, 0.85)
     handles, labels = final.get_legend_handles_labels()
     unique = dict(zip(labels, handles, strict=True))  # each study labels its marker once per box
-    final.legend(unique.values(), unique.keys(), fontsize=6, loc="lower right")
+    final.legend(unique.values(), unique.keys(), fontsize=6, loc="upper right")
     print()
     return save(fig, "box-size-fitness", "E = 2 vs -20 and 0 vs 0 against the box size")
 
