@@ -47,7 +47,7 @@ ROOT = Path(__file__).resolve().parent
 DATA = ROOT / "data"
 FIGURES = ROOT / "figures-paper-scale"
 #: The studies, in the issue's order of priority (with decision 0018's 20 x 20 checks), then
-#: paper-w1-20, beyond the issue's list.
+#: those beyond the issue's list: paper-w1-20 and the ring's check (decision 0020).
 STUDIES = (
     "paper-periodic-2d",
     "paper-periodic-2d-steepness",
@@ -60,6 +60,7 @@ STUDIES = (
     "paper-periodic-1d",
     "paper-periodic-2d-dt1e-3",
     "paper-w1-20",
+    "paper-periodic-1d-degrade-backbone",
 )
 TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
 #: The pairs whose outcome is measured against the box size, and the studies that hold them.
