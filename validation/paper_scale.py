@@ -203,11 +203,10 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
     series = {}
     for p in range(ds.sizes["point"]):
         fp = f.isel(point=p)
-        n = fp.notnull().sum("realisation")
+        stats = ensemble(fp)
+        n, mean, err = stats["n"], stats["mean"], stats["err"]
         if int(n.max()) == 0:  # started, none finished: the progress table counts it
             continue
-        mean = fp.mean("realisation")
-        err = fp.std("realisation", ddof=1) / np.sqrt(n.where(n >= 2))
         s0, neutral_count = spread[domains[p]]
         n0 = int(neutral_count.max())
         z = (mean - 0.5) / (s0 / np.sqrt(n.where(n > 0)))
@@ -438,9 +437,8 @@ def pooled(entries: list[xr.Dataset], times: list[float]) -> dict[str, np.ndarra
     its neutral run count), at `times`."""
     at = [s.sel(time=times, method="nearest") for s in entries]
     runs = np.concatenate([a["runs"].transpose("realisation", "time").values for a in at])
-    n = np.isfinite(runs).sum(axis=0)
-    mean = np.nanmean(runs, axis=0)
-    err = np.nanstd(runs, axis=0, ddof=1) / np.sqrt(n)
+    stats = ensemble(xr.DataArray(runs, dims=("realisation", "time")))
+    n, mean, err = (stats[k].values for k in ("n", "mean", "err"))
     count = sum(a["neutral_count"].values for a in at)
     s0 = np.sqrt(sum(a["neutral_count"].values * a["s0"].values ** 2 for a in at) / count)
     return {
