@@ -66,6 +66,8 @@ TIMES = (0.0, 1000.0, 2000.0, 3000.0, 4000.0, 5000.0)
 #: The pairs whose outcome is measured against the box size, and the studies that hold them.
 BOX_PAIRS = ("H=2,L=-20", "H=0,L=0")
 BOX_STUDIES = ("paper-box-size", "paper-periodic-2d")
+#: The times of the box-size table.
+BOX_TIMES = [1000.0, 3000.0, 5000.0]
 
 
 def committed_study(name: str) -> Study:
@@ -140,6 +142,12 @@ def costs() -> None:
     )
 
 
+def drift_z(mean, s0, n):
+    """z of a pair's mean against the neutral drift s0 (the module docstring); NaN for n = 0,
+    where the mean is NaN."""
+    return (mean - 0.5) * np.sqrt(n) / s0
+
+
 def domain_key(ds: xr.Dataset, point: int) -> str:
     """The state point's sweep-axis values (the domain of a box-size study), as text."""
     axes = [name for name in ds.coords if "." in name and "point" in ds[name].dims]
@@ -209,7 +217,7 @@ def fitness_table(name: str, ds: xr.Dataset) -> dict[str, xr.Dataset]:
             continue
         s0, neutral_count = spread[domains[p]]
         n0 = int(neutral_count.max())
-        z = (mean - 0.5) / (s0 / np.sqrt(n.where(n > 0)))
+        z = drift_z(mean, s0, n)
         label = str(ds["point"].values[p])
         series[label] = xr.Dataset(
             {
@@ -447,7 +455,7 @@ def pooled(entries: list[xr.Dataset], times: list[float]) -> dict[str, np.ndarra
         "err": err,
         "s0": s0,
         "neutral_count": count,
-        "z": (mean - 0.5) / (s0 / np.sqrt(n)),
+        "z": drift_z(mean, s0, n),
     }
 
 
@@ -482,7 +490,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
     for ax, side in zip(axes[0], sides, strict=False):
         by_pair: dict[str, list[xr.Dataset]] = {}
         for pair, name, s in panels[side]:
-            at = s.sel(time=[1000.0, 3000.0, 5000.0], method="nearest")
+            at = s.sel(time=BOX_TIMES, method="nearest")
             n = int(at["n"][-1])
             z = float(at["z"][-1])
             z_text = "neutral" if pair == "H=0,L=0" else (f"{z:+.1f}" if np.isfinite(z) else "-")
@@ -527,7 +535,7 @@ def box_size(results: dict[str, tuple[dict[str, xr.Dataset], xr.Dataset]]) -> Pa
         for pair, entries in by_pair.items():
             if len(entries) < 2:
                 continue
-            pool = pooled(entries, [1000.0, 3000.0, 5000.0])
+            pool = pooled(entries, BOX_TIMES)
             cells = " | ".join(
                 fmt(float(m), float(e)) for m, e in zip(pool["mean"], pool["err"], strict=True)
             )
